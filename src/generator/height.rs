@@ -1,0 +1,85 @@
+//! CoM height z_G(t) from the plan's waypoints, with its rate and acceleration (the
+//! z_G and z̈_G entering eq. 16 and ω of eq. 18; paper §III-B: "the CoM height with 3rd
+//! time polynomial interpolation").
+//!
+//! Waypoints are `(0, initial_com_height)` and, for every phase `j` with
+//! `com_height = Some(z)`, `(end_j, z)` with `end_j` the phase's actual end from the
+//! [`Timeline`]. Between consecutive waypoints `(T0, z0)`, `(T1, z1)`:
+//!
+//! ```text
+//! z(t) = z0 + (z1 − z0) s(τ),  ż = (z1 − z0) s'(τ) / T,  z̈ = (z1 − z0) s''(τ) / T²,
+//! τ = (t − T0) / T,  T = T1 − T0,  s(τ) = 3τ² − 2τ³
+//! ```
+//!
+//! so the slope is zero at both waypoints. Before t = 0 and after the last waypoint the
+//! height is constant (ż = z̈ = 0). Evaluation never allocates and is O(1) amortised with a
+//! phase hint (the timeline caches, per phase, the previous and next waypoint phases).
+
+use super::plan::Plan;
+use super::timeline::Timeline;
+
+/// The cubic `s(τ) = 3τ² − 2τ³` and its derivatives `[s, s', s'']` with respect to `τ`.
+/// `τ` is clamped to `[0, 1]` (NaN gives 0); outside the interval the derivatives are 0.
+pub fn cubic_step(tau: f64) -> [f64; 3] {
+    if tau.is_nan() || tau <= 0.0 {
+        return [0.0, 0.0, 0.0];
+    }
+    if tau >= 1.0 {
+        return [1.0, 0.0, 0.0];
+    }
+    let s = (tau * tau * (3.0 - 2.0 * tau)).clamp(0.0, 1.0);
+    [s, 6.0 * tau * (1.0 - tau), 6.0 - 12.0 * tau]
+}
+
+/// CoM height `[z_G, ż_G, z̈_G]` ([m], [m/s], [m/s²]) at time `t` (see the module
+/// documentation). O(log N) without a hint; [`height_at_hint`] is O(1) amortised.
+pub fn height_at(plan: &Plan, timeline: &Timeline, t: f64) -> [f64; 3] {
+    let mut hint = 0;
+    height_at_hint(plan, timeline, t, &mut hint)
+}
+
+/// [`height_at`] starting the phase search at `hint` (a phase index near `t`, updated);
+/// O(1) when `t` moves monotonically. Never allocates.
+pub fn height_at_hint(plan: &Plan, timeline: &Timeline, t: f64, hint: &mut usize) -> [f64; 3] {
+    let j = timeline.phase_at(t, *hint);
+    *hint = j;
+    height_in_phase(plan, timeline, j, t)
+}
+
+/// CoM height `[z_G, ż_G, z̈_G]` at time `t`, which should lie in phase `phase` of
+/// `timeline` (as given by [`Timeline::phase_at`]; the segment between the waypoints around
+/// `phase` is used, so any phase between the same two waypoints works; out-of-range
+/// indices are clamped). At a waypoint the following segment is used (right-continuous
+/// z̈). Never allocates.
+pub fn height_in_phase(plan: &Plan, timeline: &Timeline, phase: usize, t: f64) -> [f64; 3] {
+    let z_init = plan.initial_com_height;
+    let n = plan.phases.len().min(timeline.len());
+    if n == 0 || t.is_nan() || t < 0.0 {
+        return [z_init, 0.0, 0.0];
+    }
+    let j = phase.min(n - 1);
+    let (prev, next) = timeline.waypoints_around(plan, j);
+    let (t0, z0) = match prev {
+        Some(k) => (timeline.end(k), waypoint(plan, k, z_init)),
+        None => (0.0, z_init),
+    };
+    let Some(k1) = next else {
+        return [z0, 0.0, 0.0];
+    };
+    let (t1, z1) = (timeline.end(k1), waypoint(plan, k1, z0));
+    let span = t1 - t0;
+    if span.is_nan() || span <= 0.0 {
+        return [if t >= t1 { z1 } else { z0 }, 0.0, 0.0];
+    }
+    let tau = (t - t0) / span;
+    let [s, ds, dds] = cubic_step(tau);
+    let dz = z1 - z0;
+    [z0 + dz * s, dz * ds / span, dz * dds / (span * span)]
+}
+
+fn waypoint(plan: &Plan, k: usize, fallback: f64) -> f64 {
+    plan.phases
+        .get(k)
+        .and_then(|p| p.com_height)
+        .unwrap_or(fallback)
+}

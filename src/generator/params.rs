@@ -1,0 +1,201 @@
+//! Generator settings: every parameter with unit and default, `validate()` for
+//! initialization and `validate_change()` for what may change during a run.
+
+/// Why a parameter set was rejected; each variant names the field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    /// A parameter is NaN, infinite or outside its range.
+    #[error("parameter `{field}` = {value}: {message}")]
+    OutOfRange {
+        /// Field name as in [`Params`].
+        field: &'static str,
+        /// Offending value.
+        value: f64,
+        /// Allowed range or rule.
+        message: &'static str,
+    },
+    /// A fixed parameter was changed during a run.
+    #[error("parameter `{field}` is fixed after initialization (was {old}, got {new})")]
+    Fixed {
+        /// Field name.
+        field: &'static str,
+        /// Value in force.
+        old: f64,
+        /// Rejected value.
+        new: f64,
+    },
+}
+
+/// Generator settings. Defaults follow the paper (HRP-2KAI-like robot, §III-D, §IV).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Params {
+    /// Total robot mass m [kg]. Default 65. Fixed.
+    pub mass: f64,
+    /// Gravity g [m/s²]. Default 9.8 (the paper's value). Fixed.
+    pub gravity: f64,
+    /// Control period ΔT [s]. Default 0.005. Fixed.
+    pub dt: f64,
+    /// Preview steps F (window P = −F … F, preview time T_p = F·ΔT). Default 320 (1.6 s). Fixed.
+    pub preview_steps: usize,
+    /// Closed-loop eigenvalues of the short-term tracking (eq. 26), each in (−1, 1).
+    /// Default (0.015, 0.985, 0.985). Tunable.
+    pub short_term_poles: [f64; 3],
+    /// Angular-momentum-rate term σ = (σ_x, σ_y) of eq. 15 [N·m], constant. Default 0. Tunable.
+    pub angular_momentum_rate: [f64; 2],
+    /// Smallest virtual pendulum height z_G − Σ α p_z accepted [m]. Default 0.05. Fixed.
+    pub min_pendulum_height: f64,
+    /// Normal force above which a limb counts as in contact [N]. Default 5 % of m·g shared by
+    /// four limbs: 0.05·65·9.8/4 ≈ 7.96 N. Tunable.
+    pub contact_threshold: f64,
+    /// Consecutive cycles above the threshold before a contact is accepted. Default 2. Tunable.
+    pub contact_debounce: u32,
+    /// Largest shortening or extension of any phase by the timing adjustment [s], on top of
+    /// the phase's own min/max. Default 0.2 (§IV-B). Tunable.
+    pub timing_margin: f64,
+    /// Speed of the swing limb along the surface normal during the acceptable landing time
+    /// [m/s]. Default 0.2 (§IV-B). Tunable.
+    pub landing_speed: f64,
+    /// Friction coefficient μ of the friction pyramids (eq. 6-7). Default 0.7. Tunable.
+    pub friction: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            mass: 65.0,
+            gravity: 9.8,
+            dt: 0.005,
+            preview_steps: 320,
+            short_term_poles: [0.015, 0.985, 0.985],
+            angular_momentum_rate: [0.0, 0.0],
+            min_pendulum_height: 0.05,
+            contact_threshold: 0.05 * 65.0 * 9.8 / 4.0,
+            contact_debounce: 2,
+            timing_margin: 0.2,
+            landing_speed: 0.2,
+            friction: 0.7,
+        }
+    }
+}
+
+fn check(field: &'static str, value: f64, ok: bool, message: &'static str) -> Result<(), ParamError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(ParamError::OutOfRange {
+            field,
+            value,
+            message,
+        })
+    }
+}
+
+impl Params {
+    /// Preview time T_p = F·ΔT [s].
+    pub fn preview_time(&self) -> f64 {
+        self.preview_steps as f64 * self.dt
+    }
+
+    /// Check every parameter (at initialization).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check("mass", self.mass, self.mass > 0.0, "must be > 0 kg")?;
+        check("gravity", self.gravity, self.gravity > 0.0, "must be > 0 m/s²")?;
+        check(
+            "dt",
+            self.dt,
+            self.dt > 0.0 && self.dt <= 0.1,
+            "must be in (0, 0.1] s",
+        )?;
+        let f = self.preview_steps as f64;
+        check(
+            "preview_steps",
+            f,
+            self.preview_steps >= 2 && self.preview_steps <= 100_000,
+            "must be in 2..=100000",
+        )?;
+        for (i, &p) in self.short_term_poles.iter().enumerate() {
+            const NAMES: [&str; 3] = [
+                "short_term_poles[0]",
+                "short_term_poles[1]",
+                "short_term_poles[2]",
+            ];
+            check(
+                NAMES[i],
+                p,
+                p.abs() < 1.0,
+                "must be inside the unit circle (|λ| < 1)",
+            )?;
+        }
+        check(
+            "angular_momentum_rate[0]",
+            self.angular_momentum_rate[0],
+            true,
+            "must be finite",
+        )?;
+        check(
+            "angular_momentum_rate[1]",
+            self.angular_momentum_rate[1],
+            true,
+            "must be finite",
+        )?;
+        check(
+            "min_pendulum_height",
+            self.min_pendulum_height,
+            self.min_pendulum_height > 0.0,
+            "must be > 0 m",
+        )?;
+        check(
+            "contact_threshold",
+            self.contact_threshold,
+            self.contact_threshold > 0.0,
+            "must be > 0 N",
+        )?;
+        let db = self.contact_debounce as f64;
+        check(
+            "contact_debounce",
+            db,
+            self.contact_debounce <= 1000,
+            "must be in 0..=1000 cycles",
+        )?;
+        check(
+            "timing_margin",
+            self.timing_margin,
+            self.timing_margin >= 0.0,
+            "must be >= 0 s",
+        )?;
+        check(
+            "landing_speed",
+            self.landing_speed,
+            self.landing_speed > 0.0,
+            "must be > 0 m/s",
+        )?;
+        check("friction", self.friction, self.friction > 0.0, "must be > 0")?;
+        Ok(())
+    }
+
+    /// Check a change during a run: `new` must be valid and equal `self` in every fixed field.
+    pub fn validate_change(&self, new: &Params) -> Result<(), ParamError> {
+        new.validate()?;
+        let fixed: [(&'static str, f64, f64); 5] = [
+            ("mass", self.mass, new.mass),
+            ("gravity", self.gravity, new.gravity),
+            ("dt", self.dt, new.dt),
+            (
+                "preview_steps",
+                self.preview_steps as f64,
+                new.preview_steps as f64,
+            ),
+            (
+                "min_pendulum_height",
+                self.min_pendulum_height,
+                new.min_pendulum_height,
+            ),
+        ];
+        for (field, old, new) in fixed {
+            if old.to_bits() != new.to_bits() {
+                return Err(ParamError::Fixed { field, old, new });
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,2 @@
+//! Multi-contact CoM generator.
+pub mod generator;
