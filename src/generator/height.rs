@@ -18,13 +18,14 @@
 use super::plan::Plan;
 use super::timeline::Timeline;
 
-/// The cubic `s(τ) = 3τ² − 2τ³` and its derivatives `[s, s', s'']` with respect to `τ`.
-/// `τ` is clamped to `[0, 1]` (NaN gives 0); outside the interval the derivatives are 0.
+/// The cubic `s(τ) = 3τ² − 2τ³` and its derivatives `[s, s', s'']` with respect to `τ`
+/// on the closed interval `[0, 1]` (so `s''(0) = 6`, `s''(1) = −6`). Outside it the step
+/// is held: `[0, 0, 0]` for `τ < 0` (and NaN), `[1, 0, 0]` for `τ > 1`.
 pub fn cubic_step(tau: f64) -> [f64; 3] {
-    if tau.is_nan() || tau <= 0.0 {
+    if tau.is_nan() || tau < 0.0 {
         return [0.0, 0.0, 0.0];
     }
-    if tau >= 1.0 {
+    if tau > 1.0 {
         return [1.0, 0.0, 0.0];
     }
     let s = (tau * tau * (3.0 - 2.0 * tau)).clamp(0.0, 1.0);
@@ -67,9 +68,12 @@ pub fn height_in_phase(plan: &Plan, timeline: &Timeline, phase: usize, t: f64) -
         return [z0, 0.0, 0.0];
     };
     let (t1, z1) = (timeline.end(k1), waypoint(plan, k1, z0));
+    if t >= t1 {
+        return [z1, 0.0, 0.0];
+    }
     let span = t1 - t0;
     if span.is_nan() || span <= 0.0 {
-        return [if t >= t1 { z1 } else { z0 }, 0.0, 0.0];
+        return [z0, 0.0, 0.0];
     }
     let tau = (t - t0) / span;
     let [s, ds, dds] = cubic_step(tau);
@@ -78,8 +82,5 @@ pub fn height_in_phase(plan: &Plan, timeline: &Timeline, phase: usize, t: f64) -
 }
 
 fn waypoint(plan: &Plan, k: usize, fallback: f64) -> f64 {
-    plan.phases
-        .get(k)
-        .and_then(|p| p.com_height)
-        .unwrap_or(fallback)
+    plan.phases.get(k).and_then(|p| p.com_height).unwrap_or(fallback)
 }

@@ -11,8 +11,10 @@ pub mod limb;
 pub mod long_term;
 pub mod params;
 pub mod plan;
+pub mod qp_slot;
 pub mod ratio;
 pub mod short_term;
+pub mod swing;
 pub mod timeline;
 pub mod wrench;
 
@@ -22,6 +24,7 @@ use nalgebra::Vector3;
 use params::{ParamError, Params};
 use plan::{Plan, PlanError};
 use short_term::{Reference, ShortTermAxis};
+use swing::{LimbRef, Swing, SwingTarget};
 use timeline::{PlanSample, Timeline};
 use wrench::Wrench;
 
@@ -58,6 +61,24 @@ pub enum StepError {
         limb: &'static str,
         /// `force.x` … `moment.z`.
         component: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A measured normal force pulls (below −contact_threshold along the contact normal).
+    #[error("measured wrench of limb `{limb}`: normal force {value} N pulls on the surface (< −{threshold} N)")]
+    NegativeNormal {
+        /// Limb name.
+        limb: &'static str,
+        /// Normal component f·n [N].
+        value: f64,
+        /// The tolerance band (the contact threshold) [N].
+        threshold: f64,
+    },
+    /// A modification input is NaN or infinite.
+    #[error("modification input `{field}` is not finite ({value})")]
+    NonFiniteModification {
+        /// Field name.
+        field: &'static str,
         /// The value.
         value: f64,
     },
@@ -149,21 +170,98 @@ pub struct Output {
     /// Outcome of the feasible-ZMP force distribution this cycle (0 = not needed, 1 = solved,
     /// ≥ 2 = failure, previous feasible solution kept).
     pub qp_status: i32,
+    /// Feasible ZMP realisable by the current contacts (equals `zmp` when no QP was needed) [m].
+    pub feasible_zmp: Vector3<f64>,
     /// Per-limb outputs (index = `Limb::index`).
     pub limbs: [LimbOutput; LIMB_COUNT],
 }
 
+/// Smooth CoM-height offset: cubic Hermite from (value, rate) at t0 to (target, 0) at t1.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+struct Blend {
+    from: f64,
+    rate: f64,
+    to: f64,
+    t0: f64,
+    t1: f64,
+}
+
+impl Blend {
+    fn at(&self, t: f64) -> [f64; 3] {
+        let d = self.t1 - self.t0;
+        if t >= self.t1 || d <= 0.0 {
+            return [self.to, 0.0, 0.0];
+        }
+        let s = ((t - self.t0) / d).max(0.0);
+        let (s2, s3) = (s * s, s * s * s);
+        let (a, v, b) = (self.from, self.rate * d, self.to);
+        let z = (2.0 * s3 - 3.0 * s2 + 1.0) * a + (s3 - 2.0 * s2 + s) * v + (-2.0 * s3 + 3.0 * s2) * b;
+        let dz = (6.0 * s2 - 6.0 * s) * a + (3.0 * s2 - 4.0 * s + 1.0) * v + (-6.0 * s2 + 6.0 * s) * b;
+        let ddz = (12.0 * s - 6.0) * a + (6.0 * s - 4.0) * v + (-12.0 * s + 6.0) * b;
+        [z, dz / d, ddz / (d * d)]
+    }
+
+    /// Re-target from the current value and rate at `t`, arriving at `to` at `t1`.
+    fn retarget(&mut self, t: f64, to: f64, t1: f64) {
+        let [z, dz, _] = self.at(t);
+        *self = Blend { from: z, rate: dz, to, t0: t, t1: t1.max(t + 1e-3) };
+    }
+}
+
+/// Time over which a CoM height offset (input or replan) is blended in [s].
+pub const HEIGHT_BLEND_TIME: f64 = 1.0;
+/// Height above the last (or next) contact at which a limb without a pending landing is parked [m].
+pub const PARK_HEIGHT: f64 = 0.1;
+/// Shortest transfer time left when a swing is re-planned mid-phase [s].
+pub const MIN_TRANSFER_TIME: f64 = 0.1;
+const EPS: f64 = 1e-9;
+const NO_PHASE: usize = usize::MAX;
+
+/// Contact detection and timing-adjustment state of the current phase (§III-C).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+struct ContactState {
+    /// Consecutive cycles above the threshold per limb.
+    count: [u32; LIMB_COUNT],
+    /// Debounced contact per limb.
+    detected: [bool; LIMB_COUNT],
+    /// The limb was seen unloaded during the current phase (so a detection is a landing,
+    /// not the force of the lift-off still decaying).
+    unloaded_seen: [bool; LIMB_COUNT],
+    /// The limb has landed during the current phase (latched).
+    landed: [bool; LIMB_COUNT],
+    /// Reference position at which the limb landed.
+    landing_pos: [Vector3<f64>; LIMB_COUNT],
+    /// Landing height error (actual − planned, along the normal) of each limb's current contact.
+    height_error: [f64; LIMB_COUNT],
+}
+
 /// The online multi-contact CoM trajectory generator.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Generator {
     params: Params,
+    /// Working plan: the plan as loaded plus online modifications and landing corrections.
     plan: Plan,
+    /// Phase timing in plan time (t − origin).
     timeline: Timeline,
+    /// Time at which the plan's t = 0 happened (changes on `replan`).
+    origin: f64,
     long: LongTerm,
     short: [ShortTermAxis; 2],
     cycle: u64,
     hint_front: usize,
     hint_now: usize,
+    /// Phase the generator is in (advanced by the timing adjustment, not by the clock alone).
+    current: usize,
+    contact: ContactState,
+    missed: u32,
+    shift: f64,
+    height: Blend,
+    swing: [Swing; LIMB_COUNT],
+    swing_phase: [usize; LIMB_COUNT],
+    limb_ref: [LimbRef; LIMB_COUNT],
+    last_mod: Modification,
+    #[serde(skip)]
+    distributor: qp_slot::QpSlot,
     /// Long-term solution on the current window (kept in step with `long`).
     lt: LongTermState,
     output: Output,
@@ -204,49 +302,103 @@ fn node_dynamics(p: &Params, s: &PlanSample) -> Result<NodeDynamics, String> {
     Ok(out)
 }
 
+fn dyn_err(plan: &Plan, phase: usize, time: f64, message: String) -> GeneratorError {
+    let line = plan.phases.get(phase).map_or(0, |p| p.line);
+    GeneratorError::Dynamics { phase, line, time, message }
+}
+
+/// Check the pendulum of eq. 18 is well defined on every ΔT sample of the plan.
+fn check_dynamics(params: &Params, plan: &Plan, tl: &Timeline) -> Result<(), GeneratorError> {
+    let end = tl.start(tl.len());
+    let n = (end / params.dt).ceil() as u64 + 1;
+    let mut hint = 0;
+    for k in 0..=n {
+        let t = k as f64 * params.dt;
+        let s = tl.sample(plan, t, &mut hint);
+        node_dynamics(params, &s).map_err(|m| dyn_err(plan, s.phase, t, m))?;
+    }
+    Ok(())
+}
+
+/// Limbs that land at the end of phase `j` (in contact in j+1, not in j).
+fn landing_limbs(plan: &Plan, j: usize) -> [bool; LIMB_COUNT] {
+    let mut out = [false; LIMB_COUNT];
+    if j + 1 < plan.phases.len() {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = plan.phases[j].contacts[i].is_none() && plan.phases[j + 1].contacts[i].is_some();
+        }
+    }
+    out
+}
+
 impl Generator {
     /// Build a generator at t = 0, standing on the plan's first phase.
     pub fn new(params: Params, plan: Plan) -> Result<Self, GeneratorError> {
         params.validate()?;
         plan.validate()?;
         let timeline = Timeline::nominal(&plan);
-        Self::check_dynamics(&params, &plan, &timeline)?;
-        let f = params.preview_steps;
+        check_dynamics(&params, &plan, &timeline)?;
         let mut hint = 0;
         let s0 = timeline.sample(&plan, 0.0, &mut hint);
-        let d0 = node_dynamics(&params, &s0).map_err(|m| Self::dyn_err(&plan, 0, 0.0, m))?;
-        let mut long = LongTerm::new(f, params.dt, d0);
-        // Past nodes hold the initial state; nodes 0..=F come from the plan.
-        let mut hint_front = 0;
-        for i in 0..=f as isize {
-            let t = i as f64 * params.dt;
-            let s = timeline.sample(&plan, t, &mut hint_front);
-            let d = node_dynamics(&params, &s).map_err(|m| Self::dyn_err(&plan, s.phase, t, m))?;
-            long.set_node(i, d);
-        }
+        let d0 = node_dynamics(&params, &s0).map_err(|m| dyn_err(&plan, 0, 0.0, m))?;
+        let long = LongTerm::new(params.preview_steps, params.dt, d0);
         let short = [ShortTermAxis::new(d0.u[0]), ShortTermAxis::new(d0.u[1])];
-        let mut g = Generator { params, plan, timeline, long, short, cycle: 0, hint_front, hint_now: 0, lt: LongTermState::default(), output: Output::default() };
-        g.lt = g.long.solve();
+        let distributor = qp_slot::QpSlot::with_friction(params.friction);
+        let idle = Swing {
+            anchor: LimbRef::default(),
+            t0: 0.0,
+            target: SwingTarget {
+                point: Vector3::zeros(),
+                normal: Vector3::z(),
+                landing: None,
+                arrive: 0.0,
+                lift: 0.0,
+            },
+        };
+        let mut g = Generator {
+            params,
+            plan,
+            timeline,
+            origin: 0.0,
+            long,
+            short,
+            cycle: 0,
+            hint_front: 0,
+            hint_now: 0,
+            current: 0,
+            contact: ContactState::default(),
+            missed: 0,
+            shift: 0.0,
+            height: Blend::default(),
+            swing: [idle; LIMB_COUNT],
+            swing_phase: [NO_PHASE; LIMB_COUNT],
+            limb_ref: [LimbRef::default(); LIMB_COUNT],
+            last_mod: Modification::default(),
+            distributor,
+            lt: LongTermState::default(),
+            output: Output::default(),
+        };
+        for i in 0..LIMB_COUNT {
+            g.limb_ref[i].position = g.rest_position(i, 0);
+        }
+        g.contact.detected = g.plan.in_contact(0);
+        g.refresh_future();
         g.output = g.make_output();
         Ok(g)
     }
 
-    fn dyn_err(plan: &Plan, phase: usize, time: f64, message: String) -> GeneratorError {
-        let line = plan.phases.get(phase).map_or(0, |p| p.line);
-        GeneratorError::Dynamics { phase, line, time, message }
-    }
-
-    /// Check the pendulum of eq. 18 is well defined on every ΔT sample of the plan.
-    fn check_dynamics(params: &Params, plan: &Plan, tl: &Timeline) -> Result<(), GeneratorError> {
-        let end = tl.start(tl.len());
-        let n = (end / params.dt).ceil() as u64 + 1;
-        let mut hint = 0;
-        for k in 0..=n {
-            let t = k as f64 * params.dt;
-            let s = tl.sample(plan, t, &mut hint);
-            node_dynamics(params, &s).map_err(|m| Self::dyn_err(plan, s.phase, t, m))?;
+    /// Where limb `i` is at rest in phase `j`: its contact, or parked above its last/next contact.
+    fn rest_position(&self, i: usize, j: usize) -> Vector3<f64> {
+        let ph = &self.plan.phases;
+        if let Some(c) = &ph[j].contacts[i] {
+            return c.position;
         }
-        Ok(())
+        ph[..j]
+            .iter()
+            .rev()
+            .chain(ph[j..].iter())
+            .find_map(|p| p.contacts[i].as_ref().map(|c| c.position + c.normal * PARK_HEIGHT))
+            .unwrap_or_default()
     }
 
     /// The parameters in force.
@@ -254,14 +406,19 @@ impl Generator {
         &self.params
     }
 
-    /// The plan in force.
+    /// The working plan (as loaded, plus online modifications and landing corrections).
     pub fn plan(&self) -> &Plan {
         &self.plan
     }
 
-    /// The actual phase timing.
+    /// The actual phase timing, in plan time (see [`Self::plan_origin`]).
     pub fn timeline(&self) -> &Timeline {
         &self.timeline
+    }
+
+    /// Time at which the plan in force started [s] (0 unless replanned).
+    pub fn plan_origin(&self) -> f64 {
+        self.origin
     }
 
     /// Output of the last cycle (or of t = 0 before the first one).
@@ -284,7 +441,7 @@ impl Generator {
         self.lt
     }
 
-    /// Change tunable parameters (short-term poles, σ). Fixed ones must stay equal.
+    /// Change tunable parameters. Fixed ones must stay equal; on error nothing changes.
     pub fn set_params(&mut self, params: Params) -> Result<(), ParamError> {
         self.params.validate_change(&params)?;
         let sigma_changed = params.angular_momentum_rate != self.params.angular_momentum_rate;
@@ -293,20 +450,56 @@ impl Generator {
             s.invalidate_gain();
         }
         if sigma_changed {
-            // σ enters u_k of every future node.
             self.refresh_future();
         }
         Ok(())
     }
 
-    /// Recompute window nodes 1..=F from the plan and timeline (after a change).
+    /// Replace the remaining plan: the new plan's t = 0 is now. CoM position, velocity and
+    /// height stay continuous (the height difference is blended out over
+    /// [`HEIGHT_BLEND_TIME`]). On error the old plan keeps running.
+    pub fn replan(&mut self, plan: Plan) -> Result<(), GeneratorError> {
+        plan.validate()?;
+        let timeline = Timeline::nominal(&plan);
+        check_dynamics(&self.params, &plan, &timeline)?;
+        let t = self.time();
+        let mut hint = 0;
+        let z_new = height::height_at_hint(&plan, &timeline, 0.0, &mut hint);
+        let [z, dz, _] = [self.output.com.z, self.output.com_vel.z, 0.0];
+        self.plan = plan;
+        self.timeline = timeline;
+        self.origin = t;
+        self.current = 0;
+        self.hint_now = 0;
+        self.hint_front = 0;
+        self.contact = ContactState { count: self.contact.count, detected: self.contact.detected, ..Default::default() };
+        let to = self.last_mod.com_height_offset;
+        self.height = Blend { from: z - z_new[0], rate: dz - z_new[1], to, t0: t, t1: t + HEIGHT_BLEND_TIME };
+        self.swing_phase = [NO_PHASE; LIMB_COUNT];
+        self.refresh_future();
+        self.output = self.make_output();
+        Ok(())
+    }
+
+    /// Plan sample at absolute time `t`, with the CoM height offset applied.
+    fn sample(&self, t: f64, hint: &mut usize) -> PlanSample {
+        let mut s = self.timeline.sample(&self.plan, t - self.origin, hint);
+        let h = self.height.at(t);
+        for k in 0..3 {
+            s.com_z[k] += h[k];
+        }
+        s
+    }
+
+    /// Recompute window nodes 0..=F from the plan and timeline (after a change) and re-solve.
     fn refresh_future(&mut self) {
         let dt = self.params.dt;
         let t0 = self.time();
         let mut hint = self.hint_now;
-        for i in 1..=self.params.preview_steps as isize {
-            let s = self.timeline.sample(&self.plan, t0 + i as f64 * dt, &mut hint);
-            // check_dynamics proved every sample valid; keep the old node if not.
+        for i in 0..=self.params.preview_steps as isize {
+            let s = self.sample(t0 + i as f64 * dt, &mut hint);
+            // A sample that gives no valid pendulum (only possible through online height
+            // offsets) keeps the previous node.
             if let Ok(d) = node_dynamics(&self.params, &s) {
                 self.long.set_node(i, d);
             }
@@ -317,22 +510,36 @@ impl Generator {
 
     /// Advance one control cycle ΔT. On error nothing changes.
     pub fn step(&mut self, input: &StepInput) -> Result<&Output, StepError> {
-        validate_input(input)?;
+        self.validate_input(input)?;
+        // Everything below is infallible except the gain, which is checked before any change.
+        let lt_gain_ok = self.short.iter().zip(0..2).all(|(s, a)| {
+            let mut probe = s.clone();
+            let r = Reference { x0: [0.0; 2], u: [0.0; 2], omega: self.lt.omega0[a], e: self.lt.e0[a] };
+            probe.step(&r, self.params.dt, self.params.short_term_poles)
+        });
+        if !lt_gain_ok {
+            return Err(StepError::Gain { axis: "x", omega: self.lt.omega0[0] });
+        }
+        let mut changed = self.apply_modification(&input.modification);
+        self.detect_contacts(input);
+        changed |= self.adjust_timing(input.contact_sensing);
+        if changed {
+            self.swing_phase = [NO_PHASE; LIMB_COUNT];
+            self.refresh_future();
+        }
         let lt = self.lt;
         let dt = self.params.dt;
         let poles = self.params.short_term_poles;
-        let mut next = self.short.clone();
-        for (a, axis) in next.iter_mut().enumerate() {
+        for (a, axis) in self.short.iter_mut().enumerate() {
             let r = Reference { x0: lt.x0[a], u: [lt.u0[a], lt.u1[a]], omega: lt.omega0[a], e: lt.e0[a] };
-            if !axis.step(&r, dt, poles) {
-                return Err(StepError::Gain { axis: ["x", "y"][a], omega: lt.omega0[a] });
-            }
+            axis.step(&r, dt, poles);
         }
-        self.short = next;
         self.cycle += 1;
         let f = self.params.preview_steps;
         let t_front = (self.cycle + f as u64) as f64 * dt;
-        let s = self.timeline.sample(&self.plan, t_front, &mut self.hint_front);
+        let mut hint = self.hint_front;
+        let s = self.sample(t_front, &mut hint);
+        self.hint_front = hint;
         // check_dynamics proved every sample valid; past the plan the end state holds.
         let d = node_dynamics(&self.params, &s).unwrap_or(self.long.node(f as isize));
         self.long.push(d);
@@ -341,13 +548,292 @@ impl Generator {
         Ok(&self.output)
     }
 
+    fn validate_input(&self, input: &StepInput) -> Result<(), StepError> {
+        const NAMES: [&str; 6] = ["force.x", "force.y", "force.z", "moment.x", "moment.y", "moment.z"];
+        for l in limb::Limb::ALL {
+            let w = &input.wrench[l.index()];
+            for (k, v) in w.force.iter().chain(w.moment.iter()).enumerate() {
+                if !v.is_finite() {
+                    return Err(StepError::NonFinite { limb: l.plan_name(), component: NAMES[k], value: *v });
+                }
+            }
+            if input.contact_sensing {
+                let fnorm = w.force.dot(&self.contact_normal(l.index()));
+                if fnorm < -self.params.contact_threshold {
+                    return Err(StepError::NegativeNormal {
+                        limb: l.plan_name(),
+                        value: fnorm,
+                        threshold: self.params.contact_threshold,
+                    });
+                }
+            }
+        }
+        let m = &input.modification;
+        let fields = [
+            ("next_landing_offset.x", m.next_landing_offset.x),
+            ("next_landing_offset.y", m.next_landing_offset.y),
+            ("next_landing_offset.z", m.next_landing_offset.z),
+            ("current_duration_change", m.current_duration_change),
+            ("next_duration_change", m.next_duration_change),
+            ("com_height_offset", m.com_height_offset),
+        ];
+        for (field, value) in fields {
+            if !value.is_finite() {
+                return Err(StepError::NonFiniteModification { field, value });
+            }
+        }
+        Ok(())
+    }
+
+    /// Normal of limb `i`'s current contact, or of its next one while it swings.
+    fn contact_normal(&self, i: usize) -> Vector3<f64> {
+        let ph = &self.plan.phases;
+        ph[self.current..].iter().chain(ph[..self.current].iter().rev()).find_map(|p| p.contacts[i].as_ref().map(|c| c.normal)).unwrap_or(Vector3::z())
+    }
+
+    /// Debounced contact detection from the measured normal forces (§III-C).
+    fn detect_contacts(&mut self, input: &StepInput) {
+        if !input.contact_sensing {
+            self.contact.detected = self.plan.in_contact(self.current);
+            return;
+        }
+        let need = self.params.contact_debounce.max(1);
+        for i in 0..LIMB_COUNT {
+            let fnorm = input.wrench[i].force.dot(&self.contact_normal(i));
+            let c = &mut self.contact;
+            c.count[i] = if fnorm > self.params.contact_threshold { c.count[i].saturating_add(1) } else { 0 };
+            c.detected[i] = c.count[i] >= need;
+        }
+    }
+
+    /// Absolute (min, nominal, max) end times of phase `j` for the timing adjustment.
+    fn phase_limits(&self, j: usize) -> (f64, f64, f64) {
+        let p = &self.plan.phases[j];
+        let start = self.origin + self.timeline.start(j);
+        let m = self.params.timing_margin;
+        (
+            start + p.min_duration.max(p.duration - m),
+            start + p.duration,
+            start + p.max_duration.min(p.duration + m),
+        )
+    }
+
+    /// Contact-timing adjustment (§III-C). Returns true when the timeline changed.
+    fn adjust_timing(&mut self, sensing: bool) -> bool {
+        let t = self.time();
+        let dt = self.params.dt;
+        let mut changed = false;
+        while self.current + 1 < self.plan.phases.len() {
+            let j = self.current;
+            let end = self.origin + self.timeline.end(j);
+            let landing = landing_limbs(&self.plan, j);
+            let any = landing.iter().any(|&l| l);
+            if !any || !sensing {
+                if t >= end - EPS {
+                    if any {
+                        for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
+                            self.contact.landing_pos[i] = self.limb_ref[i].position;
+                        }
+                        changed |= self.finish_landing(j, &landing);
+                    }
+                    self.enter_phase(j + 1);
+                    continue;
+                }
+                break;
+            }
+            for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
+                let c = &mut self.contact;
+                if !c.detected[i] {
+                    c.unloaded_seen[i] = true;
+                } else if c.unloaded_seen[i] && !c.landed[i] {
+                    c.landed[i] = true;
+                    c.landing_pos[i] = self.limb_ref[i].position;
+                }
+            }
+            let all = (0..LIMB_COUNT).all(|i| !landing[i] || self.contact.landed[i]);
+            let (t_min, _, t_max) = self.phase_limits(j);
+            if all {
+                let new_end = t.max(t_min);
+                if (new_end - end).abs() > EPS {
+                    self.shift += new_end - end;
+                    self.timeline.set_end(j, new_end - self.origin);
+                    changed = true;
+                }
+                if t >= new_end - EPS {
+                    changed |= self.finish_landing(j, &landing);
+                    self.enter_phase(j + 1);
+                    continue;
+                }
+                break;
+            }
+            if t < end - EPS {
+                break;
+            }
+            if end + EPS < t_max {
+                // No contact yet: extend by one ΔT (never past the maximum).
+                let new_end = (t + dt).min(t_max);
+                self.shift += new_end - end;
+                self.timeline.set_end(j, new_end - self.origin);
+                changed = true;
+                break;
+            }
+            // Maximum reached without contact: report and move on, landing where the limb is.
+            self.missed += 1;
+            for i in (0..LIMB_COUNT).filter(|&i| landing[i] && !self.contact.landed[i]) {
+                self.contact.landing_pos[i] = self.limb_ref[i].position;
+            }
+            changed |= self.finish_landing(j, &landing);
+            self.enter_phase(j + 1);
+        }
+        changed
+    }
+
+    /// Landings at the end of phase `j`: the contacts of the landed limbs move (along the
+    /// normal) to where they landed, and the CoM height of the next step is corrected by the
+    /// ratio-weighted average landing height error (§III-C). Returns true if anything moved.
+    fn finish_landing(&mut self, j: usize, landing: &[bool; LIMB_COUNT]) -> bool {
+        let mut moved = false;
+        for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
+            let Some(c) = &self.plan.phases[j + 1].contacts[i] else { continue };
+            let err = (self.contact.landing_pos[i] - c.position).dot(&c.normal);
+            self.contact.height_error[i] = err * c.normal.z;
+            if err.abs() > 1e-12 {
+                let delta = c.normal * err;
+                for p in self.plan.phases[j + 1..].iter_mut() {
+                    match &mut p.contacts[i] {
+                        Some(c) => c.position += delta,
+                        None => break,
+                    }
+                }
+                moved = true;
+            }
+        }
+        if moved {
+            let next = &self.plan.phases[j + 1];
+            let target: f64 = (0..LIMB_COUNT)
+                .filter_map(|i| next.contacts[i].as_ref().map(|c| c.ratio.z * self.contact.height_error[i]))
+                .sum();
+            let t = self.time();
+            let t1 = self.origin + self.timeline.end(j + 1);
+            self.height.retarget(t, target + self.last_mod.com_height_offset, t1);
+        }
+        moved
+    }
+
+    fn enter_phase(&mut self, j: usize) {
+        self.current = j;
+        let c = &mut self.contact;
+        c.landed = [false; LIMB_COUNT];
+        c.unloaded_seen = [false; LIMB_COUNT];
+    }
+
+    /// Apply a change of the modification input (differences to the last seen value).
+    fn apply_modification(&mut self, m: &Modification) -> bool {
+        let last = self.last_mod;
+        if *m == last {
+            return false;
+        }
+        self.last_mod = *m;
+        let t = self.time();
+        let j = self.current;
+        let d_land = m.next_landing_offset - last.next_landing_offset;
+        if d_land != Vector3::zeros() {
+            // The next landing: the first phase from now whose end has landing limbs.
+            if let Some(jl) = (j..self.plan.phases.len()).find(|&k| landing_limbs(&self.plan, k).iter().any(|&l| l)) {
+                let landing = landing_limbs(&self.plan, jl);
+                for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
+                    for p in self.plan.phases[jl + 1..].iter_mut() {
+                        match &mut p.contacts[i] {
+                            Some(c) => c.position += d_land,
+                            None => break,
+                        }
+                    }
+                }
+            }
+        }
+        let mut set_duration = |g: &mut Self, k: usize, delta: f64| {
+            if delta == 0.0 || k >= g.plan.phases.len() {
+                return;
+            }
+            let start = g.origin + g.timeline.start(k);
+            let p = &mut g.plan.phases[k];
+            let lo = p.min_duration.max(t - start);
+            let new = (p.duration + delta).clamp(lo, p.max_duration.max(lo));
+            p.duration = new;
+            g.timeline.set_end(k, start + new - g.origin);
+        };
+        set_duration(self, j, m.current_duration_change - last.current_duration_change);
+        set_duration(self, j + 1, m.next_duration_change - last.next_duration_change);
+        let d_h = m.com_height_offset - last.com_height_offset;
+        if d_h != 0.0 {
+            let to = self.height.to + d_h;
+            self.height.retarget(t, to, t + HEIGHT_BLEND_TIME);
+        }
+        true
+    }
+
+    /// Swing-limb references at the current time (§III-C; module [`swing`]).
+    fn update_limb_refs(&mut self) {
+        let t = self.time();
+        let j = self.current;
+        let speed = self.params.landing_speed;
+        for i in 0..LIMB_COUNT {
+            let r = if let Some(c) = &self.plan.phases[j].contacts[i] {
+                self.swing_phase[i] = j;
+                LimbRef { position: c.position, velocity: Vector3::zeros() }
+            } else if self.contact.landed[i] {
+                LimbRef { position: self.contact.landing_pos[i], velocity: Vector3::zeros() }
+            } else {
+                if self.swing_phase[i] != j {
+                    self.swing[i] = self.plan_swing(i, j, t);
+                    self.swing_phase[i] = j;
+                }
+                self.swing[i].at(t, speed)
+            };
+            self.limb_ref[i] = r;
+        }
+    }
+
+    /// A swing segment for limb `i` (not in contact in phase `j`) anchored at its reference
+    /// of the previous cycle.
+    fn plan_swing(&self, i: usize, j: usize, t: f64) -> Swing {
+        let dt = self.params.dt;
+        let t0 = t - dt;
+        let anchor = self.limb_ref[i];
+        let start = self.origin + self.timeline.start(j);
+        let from_contact = j > 0 && self.plan.phases[j - 1].contacts[i].is_some() && t0 <= start + EPS;
+        let lift = if from_contact { self.plan.step_height } else { 0.0 };
+        if let Some(c) = self.plan.phases.get(j + 1).and_then(|p| p.contacts[i].as_ref()) {
+            let (t_a, t_nom, _) = self.phase_limits(j);
+            let arrive = t_a.max(t0 + MIN_TRANSFER_TIME);
+            let target = SwingTarget { point: c.position, normal: c.normal, landing: Some((arrive, t_nom)), arrive, lift };
+            return Swing { anchor, t0, target };
+        }
+        let point = self.rest_position(i, j);
+        let arrive = (self.origin + self.timeline.end(j)).max(t0 + MIN_TRANSFER_TIME);
+        Swing { anchor, t0, target: SwingTarget { point, normal: Vector3::z(), landing: None, arrive, lift } }
+    }
+
     fn make_output(&mut self) -> Output {
+        self.update_limb_refs();
         let lt = self.lt;
         let p = &self.params;
         let t = self.time();
-        let s = self.timeline.sample(&self.plan, t, &mut self.hint_now);
+        let mut hint = self.hint_now;
+        let s = self.sample(t, &mut hint);
+        self.hint_now = hint;
         let node = self.long.node(0);
-        let mut o = Output { time: t, cycle: self.cycle, phase: s.phase, omega: node.omega, ..Output::default() };
+        let j = self.current;
+        let mut o = Output {
+            time: t,
+            cycle: self.cycle,
+            phase: j,
+            omega: node.omega,
+            phase_time_left: (self.origin + self.timeline.end(j) - t).max(0.0),
+            timing_shift: self.shift,
+            missed_contacts: self.missed,
+            ..Output::default()
+        };
         let mut zmp_z = 0.0;
         for i in 0..LIMB_COUNT {
             zmp_z += s.alpha[i].z * s.position[i].z;
@@ -367,40 +853,23 @@ impl Generator {
         o.com_vel.z = s.com_z[1];
         o.com_acc.z = s.com_z[2];
         let total = wrench::centroidal_wrench(p.mass, p.gravity, &o.com, &o.com_acc);
-        let w = wrench::distribute(&total, &s.alpha, &s.position);
+        let contacts: [Option<&plan::Contact>; LIMB_COUNT] =
+            std::array::from_fn(|i| self.plan.phases[j].contacts[i].as_ref());
+        self.distributor.sync(p.friction);
+        let d = self.distributor.0.solve(&contacts, &total, &s.alpha);
+        o.qp_status = d.status.code();
+        o.feasible_zmp = d.zmp;
+        let planned = self.plan.in_contact(j);
         for i in 0..LIMB_COUNT {
             o.limbs[i] = LimbOutput {
-                in_contact: s.in_contact[i],
-                contact_detected: s.in_contact[i],
-                velocity: Vector3::zeros(),
-                position: if s.in_contact[i] { s.position[i] } else { self.next_contact(i, s.phase) },
+                in_contact: planned[i],
+                contact_detected: self.contact.detected[i],
+                position: self.limb_ref[i].position,
+                velocity: self.limb_ref[i].velocity,
                 ratio: s.alpha[i],
-                wrench: w[i],
+                wrench: d.limbs[i],
             };
         }
         o
     }
-
-    /// Position of limb `i`'s next contact after phase `j` (or its last one).
-    fn next_contact(&self, i: usize, j: usize) -> Vector3<f64> {
-        let ph = &self.plan.phases;
-        ph[j..]
-            .iter()
-            .chain(ph[..j].iter().rev())
-            .find_map(|p| p.contacts[i].as_ref().map(|c| c.position))
-            .unwrap_or_default()
-    }
-}
-
-fn validate_input(input: &StepInput) -> Result<(), StepError> {
-    const NAMES: [&str; 6] = ["force.x", "force.y", "force.z", "moment.x", "moment.y", "moment.z"];
-    for l in limb::Limb::ALL {
-        let w = &input.wrench[l.index()];
-        for (k, v) in w.force.iter().chain(w.moment.iter()).enumerate() {
-            if !v.is_finite() {
-                return Err(StepError::NonFinite { limb: l.plan_name(), component: NAMES[k], value: *v });
-            }
-        }
-    }
-    Ok(())
 }

@@ -96,14 +96,13 @@ pub const DEFAULT_STEP_HEIGHT: f64 = 0.05;
 pub const DEFAULT_MARGIN: f64 = 0.2;
 
 /// Built-in foot polygon (limb frame, counter-clockwise): a 0.24 m × 0.14 m sole.
-pub const DEFAULT_FOOT_VERTICES: [[f64; 2]; 4] =
-    [[0.12, 0.07], [-0.12, 0.07], [-0.12, -0.07], [0.12, -0.07]];
+pub const DEFAULT_FOOT_VERTICES: [[f64; 2]; 4] = [[0.12, 0.07], [-0.12, 0.07], [-0.12, -0.07], [0.12, -0.07]];
 
 /// Built-in hand polygon (limb frame, counter-clockwise): the finger triangle (paper Fig. 11).
 pub const DEFAULT_HAND_VERTICES: [[f64; 2]; 3] = [[0.05, 0.0], [-0.03, 0.04], [-0.03, -0.04]];
 
 /// One limb's contact during a phase.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Contact {
     /// Contact frame origin p_i in world coordinates [m].
     pub position: Vector3<f64>,
@@ -188,7 +187,7 @@ pub fn default_vertices(limb: Limb) -> &'static [[f64; 2]] {
 }
 
 /// One support phase of the plan.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Phase {
     /// Nominal duration [s].
     pub duration: f64,
@@ -205,7 +204,7 @@ pub struct Phase {
 }
 
 /// A validated contact plan.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Plan {
     /// Support phases in order.
     pub phases: Vec<Phase>,
@@ -364,17 +363,13 @@ fn validate_phase(j: usize, phase: &Phase, fail: &Fail<'_>) -> Result<(), PlanEr
     if lo > d {
         return fail(
             Field::Min(j),
-            format!(
-                "minimum duration {lo} s exceeds the duration {d} s (need min <= duration <= max)"
-            ),
+            format!("minimum duration {lo} s exceeds the duration {d} s (need min <= duration <= max)"),
         );
     }
     if hi < d {
         return fail(
             Field::Max(j),
-            format!(
-                "maximum duration {hi} s is below the duration {d} s (need min <= duration <= max)"
-            ),
+            format!("maximum duration {hi} s is below the duration {d} s (need min <= duration <= max)"),
         );
     }
     if let Some(z) = phase.com_height {
@@ -435,10 +430,7 @@ fn validate_contact(j: usize, limb: Limb, c: &Contact, fail: &Fail<'_>) -> Resul
     if !all_finite(c.position.iter()) {
         return fail(
             f(ContactField::Position),
-            format!(
-                "position must be finite, got {}",
-                fmt_vec(c.position.as_slice())
-            ),
+            format!("position must be finite, got {}", fmt_vec(c.position.as_slice())),
         );
     }
     let n = c.normal;
@@ -499,10 +491,7 @@ fn validate_contact(j: usize, limb: Limb, c: &Contact, fail: &Fail<'_>) -> Resul
         if !a.is_finite() {
             return fail(
                 f(ContactField::Ratio),
-                format!(
-                    "force distribution ratio α_{} must be finite, got {a}",
-                    name
-                ),
+                format!("force distribution ratio α_{} must be finite, got {a}", name),
             );
         }
         if !(0.0..=1.0).contains(&a) {
@@ -518,12 +507,7 @@ fn validate_contact(j: usize, limb: Limb, c: &Contact, fail: &Fail<'_>) -> Resul
     Ok(())
 }
 
-fn validate_transition(
-    j: usize,
-    prev: &Phase,
-    cur: &Phase,
-    fail: &Fail<'_>,
-) -> Result<(), PlanError> {
+fn validate_transition(j: usize, prev: &Phase, cur: &Phase, fail: &Fail<'_>) -> Result<(), PlanError> {
     let a: [bool; LIMB_COUNT] = std::array::from_fn(|i| prev.contacts[i].is_some());
     let b: [bool; LIMB_COUNT] = std::array::from_fn(|i| cur.contacts[i].is_some());
     if !is_subset(&a, &b) && !is_subset(&b, &a) {
@@ -532,10 +516,11 @@ fn validate_transition(
             format!(
                 "contacts change from {} in phase {} to {} in phase {j}: one set must contain \
                  the other, because force can only be handed over through a common support \
-                 (insert a phase with only the limbs common to both)",
+                 (insert a phase in contact with {} in between)",
                 fmt_limbs(&a),
                 j - 1,
-                fmt_limbs(&b)
+                fmt_limbs(&b),
+                fmt_limbs(&std::array::from_fn(|i| a[i] || b[i]))
             ),
         );
     }
@@ -617,9 +602,7 @@ fn polygon_ccw(v: &[Vector2<f64>]) -> Option<([Vector2<f64>; MAX_VERTICES], usiz
 fn check_polygon(v: &[Vector2<f64>], require_ccw: bool) -> Result<(), String> {
     let n = v.len();
     if n < 3 {
-        return Err(format!(
-            "a contact polygon needs at least 3 vertices, got {n}"
-        ));
+        return Err(format!("a contact polygon needs at least 3 vertices, got {n}"));
     }
     if n > MAX_VERTICES {
         return Err(format!(
@@ -627,10 +610,7 @@ fn check_polygon(v: &[Vector2<f64>], require_ccw: bool) -> Result<(), String> {
         ));
     }
     if let Some(i) = v.iter().position(|p| !p.x.is_finite() || !p.y.is_finite()) {
-        return Err(format!(
-            "vertex {i} must be finite, got [{}, {}]",
-            v[i].x, v[i].y
-        ));
+        return Err(format!("vertex {i} must be finite, got [{}, {}]", v[i].x, v[i].y));
     }
     let area = signed_area(v);
     if area.abs() <= MIN_POLYGON_AREA {
@@ -656,14 +636,10 @@ fn check_polygon(v: &[Vector2<f64>], require_ccw: bool) -> Result<(), String> {
         turning += cross.atan2(e0.dot(&e1));
     }
     if turning.abs() > 3.0 * std::f64::consts::PI {
-        return Err(
-            "polygon is self-intersecting (its boundary winds around more than once)".to_string(),
-        );
+        return Err("polygon is self-intersecting (its boundary winds around more than once)".to_string());
     }
     if require_ccw && area < 0.0 {
-        return Err(
-            "polygon vertices are clockwise; plans store them counter-clockwise".to_string(),
-        );
+        return Err("polygon vertices are clockwise; plans store them counter-clockwise".to_string());
     }
     Ok(())
 }
@@ -671,10 +647,7 @@ fn check_polygon(v: &[Vector2<f64>], require_ccw: bool) -> Result<(), String> {
 /// 1-based line of byte `offset` in `text`.
 fn line_of(text: &str, offset: usize) -> usize {
     let end = offset.min(text.len());
-    1 + text.as_bytes()[..end]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
+    1 + text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count()
 }
 
 // ---------------------------------------------------------------------------------------
@@ -988,7 +961,7 @@ fn convert(text: &str, raw: RawPlan) -> Result<(Plan, Lines), PlanError> {
                         pl.min,
                         format!(
                             "no `min` given and the derived minimum duration - default_margin \
-                             = {duration} - {margin} = {derived} s is not > 0; give `min` \
+                             = {duration} - {margin} = {derived:.6} s is not > 0; give `min` \
                              explicitly or lower `default_margin`"
                         ),
                     ));
@@ -1033,8 +1006,9 @@ fn convert(text: &str, raw: RawPlan) -> Result<(Plan, Lines), PlanError> {
                 ));
             }
             if normal.norm() < 1e-12 {
-                return Err(field(ContactField::Normal)
-                    .error(cl.normal, "normal must be non-zero".to_string()));
+                return Err(
+                    field(ContactField::Normal).error(cl.normal, "normal must be non-zero".to_string())
+                );
             }
             if normal.z <= 0.0 {
                 return Err(field(ContactField::Normal).error(

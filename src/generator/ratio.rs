@@ -80,9 +80,8 @@ pub fn boundary_ratios(plan: &Plan, j: usize) -> Ratios {
 /// and axis within [`TRANSFER_TOLERANCE`], so one cubic spans the whole phase.
 pub fn is_transfer_phase(plan: &Plan, j: usize) -> bool {
     let (b0, a, b1) = knots(plan, j);
-    (0..LIMB_COUNT).all(|i| {
-        (0..3).all(|k| (a[i][k] - 0.5 * (b0[i][k] + b1[i][k])).abs() <= TRANSFER_TOLERANCE)
-    })
+    (0..LIMB_COUNT)
+        .all(|i| (0..3).all(|k| (a[i][k] - 0.5 * (b0[i][k] + b1[i][k])).abs() <= TRANSFER_TOLERANCE))
 }
 
 fn knots(plan: &Plan, j: usize) -> (Ratios, Ratios, Ratios) {
@@ -102,15 +101,10 @@ pub fn ratio_in_phase(plan: &Plan, j: usize, tau: f64) -> Ratios {
         return [Vector3::zeros(); LIMB_COUNT];
     }
     let j = j.min(n - 1);
-    let tau = if tau.is_nan() {
-        0.0
-    } else {
-        tau.clamp(0.0, 1.0)
-    };
+    let tau = if tau.is_nan() { 0.0 } else { tau.clamp(0.0, 1.0) };
     let (b0, a, b1) = knots(plan, j);
-    let transfer = (0..LIMB_COUNT).all(|i| {
-        (0..3).all(|k| (a[i][k] - 0.5 * (b0[i][k] + b1[i][k])).abs() <= TRANSFER_TOLERANCE)
-    });
+    let transfer = (0..LIMB_COUNT)
+        .all(|i| (0..3).all(|k| (a[i][k] - 0.5 * (b0[i][k] + b1[i][k])).abs() <= TRANSFER_TOLERANCE));
     // First half: b0 + u (a − b0); second half: a + v (b1 − a); u, v ∈ [0, 1].
     // Pure transfer: u = 2 s(τ), v = 2 s(τ) − 1 (one cubic b0 → b1 through a);
     // otherwise u = s(2τ), v = s(2τ − 1) (two cubics).

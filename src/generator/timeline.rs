@@ -13,9 +13,9 @@ const NONE: usize = usize::MAX;
 /// Phase start times [s]; phase `j` spans `[start(j), start(j+1))`.
 ///
 /// Also caches, per phase, which phases carry the CoM height waypoints around it, so that
-/// [`height`](super::height) evaluation is O(1). A timeline must be used with the plan it
+/// [`height`] evaluation is O(1). A timeline must be used with the plan it
 /// was built from (with another plan results are meaningless, but nothing panics).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Timeline {
     starts: Vec<f64>,
     /// Per phase `j`: last phase `k < j` with a `com_height` waypoint, or `NONE`.
@@ -25,7 +25,7 @@ pub struct Timeline {
 }
 
 /// Everything the dynamics need from the plan at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PlanSample {
     /// Phase index at this instant (clamped to the plan: before start = 0, after end = last).
     pub phase: usize,
@@ -164,10 +164,7 @@ impl Timeline {
         let has = |k: usize| plan.phases.get(k).is_some_and(|p| p.com_height.is_some());
         let opt = |k: usize| (k != NONE).then_some(k);
         if let (Some(&p), Some(&q)) = (self.wp_prev.get(j), self.wp_next.get(j)) {
-            if self.wp_prev.len() == plan.phases.len()
-                && (p == NONE || has(p))
-                && (q == NONE || has(q))
-            {
+            if self.wp_prev.len() == plan.phases.len() && (p == NONE || has(p)) && (q == NONE || has(q)) {
                 return (opt(p), opt(q));
             }
         }

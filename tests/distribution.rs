@@ -1,0 +1,642 @@
+//! Feasible ZMP by optimization-based force distribution (paper §IV-A, eq. 4-9):
+//! cheap check, QP with clarabel, solver reuse, failure path, allocations.
+
+use multicontact_com::generator::distribution::{
+    zmp_on_plane, DistributionError, DistributionResult, DistributionSettings, Distributor, InputField, QpStatus,
+};
+use multicontact_com::generator::limb::LIMB_COUNT;
+use multicontact_com::generator::plan::{Contact, MAX_VERTICES};
+use multicontact_com::generator::wrench::{centroidal_wrench, distribute, Wrench};
+use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+// ---------------------------------------------------------------------------------------------
+// Counting allocator (per thread, so that parallel tests do not disturb each other).
+
+struct Counting;
+
+thread_local! {
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+    static BYTES: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count(bytes: usize) {
+    let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+    let _ = BYTES.try_with(|c| c.set(c.get() + bytes));
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        count(l.size());
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
+        count(l.size());
+        unsafe { System.alloc_zeroed(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        count(n);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+/// (allocations, bytes) made by this thread so far.
+fn allocated() -> (usize, usize) {
+    (ALLOCS.with(|c| c.get()), BYTES.with(|c| c.get()))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenario helpers.
+
+const MASS: f64 = 50.0;
+const G: f64 = 9.81;
+const MU: f64 = 0.7;
+/// Sole: 0.24 m × 0.14 m, counter-clockwise (limb frame).
+const SOLE: [[f64; 2]; 4] = [[0.12, 0.07], [-0.12, 0.07], [-0.12, -0.07], [0.12, -0.07]];
+/// Finger triangle (limb frame, counter-clockwise).
+const HAND: [[f64; 2]; 3] = [[0.05, 0.0], [-0.03, 0.04], [-0.03, -0.04]];
+
+fn contact(position: Vector3<f64>, rotation: Matrix3<f64>, verts: &[[f64; 2]]) -> Contact {
+    let mut vertices = [Vector2::zeros(); MAX_VERTICES];
+    for (v, p) in vertices.iter_mut().zip(verts) {
+        *v = Vector2::new(p[0], p[1]);
+    }
+    Contact {
+        position,
+        normal: rotation.column(2).into_owned(),
+        rotation,
+        vertices,
+        n_vertices: verts.len(),
+        ratio: Vector3::zeros(),
+    }
+}
+
+fn sole(x: f64, y: f64) -> Contact {
+    contact(Vector3::new(x, y, 0.0), Matrix3::identity(), &SOLE)
+}
+
+fn ratio(a: f64) -> Vector3<f64> {
+    Vector3::new(a, a, a)
+}
+
+/// Vertical force m g with its ZMP at `zmp` (moment about the world origin).
+fn vertical_wrench(zmp: Vector3<f64>) -> Wrench {
+    let f = Vector3::new(0.0, 0.0, MASS * G);
+    Wrench { force: f, moment: zmp.cross(&f) }
+}
+
+fn distributor() -> Distributor {
+    Distributor::new(DistributionSettings { friction: MU, ..Default::default() }).unwrap()
+}
+
+/// Σ [f_i; p_i × f_i + n_i] recomputed from the per-limb output (eq. 9).
+fn recompute_total(r: &DistributionResult, contacts: &[Option<&Contact>; LIMB_COUNT]) -> Wrench {
+    let mut t = Wrench::default();
+    for (w, c) in r.limbs.iter().zip(contacts) {
+        let p = c.map_or(Vector3::zeros(), |c| c.position);
+        t.force += w.force;
+        t.moment += p.cross(&w.force) + w.moment;
+    }
+    t
+}
+
+fn assert_close(a: &Vector3<f64>, b: &Vector3<f64>, tol: f64, what: &str) {
+    assert!((a - b).norm() <= tol, "{what}: {a:?} vs {b:?} (|Δ| = {:e} > {tol:e})", (a - b).norm());
+}
+
+/// Every vertex force of the last QP is inside its friction pyramid (limb frame) and the
+/// vertex forces add up to the per-limb wrenches (eq. 6-8). Returns the smallest friction slack
+/// μ f_n − |f_t1| − |f_t2| over vertices, relative to `scale`.
+fn check_vertex_forces(
+    d: &Distributor,
+    r: &DistributionResult,
+    contacts: &[Option<&Contact>; LIMB_COUNT],
+    mu: f64,
+    scale: f64,
+) -> f64 {
+    let tol = 1e-9 * scale;
+    let mut min_slack = f64::INFINITY;
+    for (i, c) in contacts.iter().enumerate() {
+        let vf = d.vertex_forces(i);
+        let Some(c) = c else {
+            assert!(vf.is_empty());
+            assert_eq!(r.limbs[i], Wrench::default(), "limb {i} not in contact must carry nothing");
+            continue;
+        };
+        assert_eq!(vf.len(), c.n_vertices);
+        let mut f = Vector3::zeros();
+        let mut n = Vector3::zeros();
+        for (j, fw) in vf.iter().enumerate() {
+            let fl = c.rotation.transpose() * fw;
+            assert!(fl.z >= -1e-9, "limb {i} vertex {j}: normal force {}", fl.z);
+            assert!(fl.x.abs() <= mu * fl.z + tol, "limb {i} vertex {j}: |f_t1| {} > μ f_n {}", fl.x, mu * fl.z);
+            assert!(fl.y.abs() <= mu * fl.z + tol, "limb {i} vertex {j}: |f_t2| {} > μ f_n {}", fl.y, mu * fl.z);
+            // The 4-edge pyramid of eq. 6 is the inscribed one: |f_t1| + |f_t2| ≤ μ f_n.
+            assert!(fl.x.abs() + fl.y.abs() <= mu * fl.z + tol, "limb {i} vertex {j} outside the pyramid");
+            min_slack = min_slack.min((mu * fl.z - fl.x.abs() - fl.y.abs()) / scale);
+            let v = c.vertices[j];
+            f += fw;
+            n += (c.rotation * Vector3::new(v.x, v.y, 0.0)).cross(fw);
+        }
+        assert_close(&f, &r.limbs[i].force, 1e-9 * scale, "Σ vertex forces = limb force");
+        assert_close(&n, &r.limbs[i].moment, 1e-9 * scale, "Σ vertex moments = limb moment");
+    }
+    min_slack
+}
+
+// ---------------------------------------------------------------------------------------------
+// 1. Cheap path.
+
+#[test]
+fn single_support_zmp_inside_sole_is_returned_unchanged() {
+    let left = sole(0.0, 0.1);
+    let contacts = [Some(&left), None, None, None];
+    let alpha = [ratio(1.0), ratio(0.0), ratio(0.0), ratio(0.0)];
+    let com = Vector3::new(0.03, 0.11, 0.8);
+    let acc = Vector3::new(0.4, -0.2, 0.3);
+    let desired = centroidal_wrench(MASS, G, &com, &acc);
+    let mut d = distributor();
+    let r = d.solve(&contacts, &desired, &alpha);
+
+    let mut pos = [Vector3::zeros(); LIMB_COUNT];
+    pos[0] = left.position;
+    let split = distribute(&desired, &alpha, &pos);
+    assert_eq!(r.status, QpStatus::NotNeeded);
+    assert_eq!(r.status.code(), 0);
+    assert!(r.feasible_input);
+    assert_eq!(r.limbs, split, "α-split must be returned exactly");
+    assert_eq!(d.qp_solves(), 0);
+    assert_eq!(d.rebuilds(), 0);
+    assert_close(&r.total.force, &desired.force, 1e-9, "total force");
+    assert_close(&r.total.moment, &desired.moment, 1e-9, "total moment");
+    // ZMP of the desired wrench on the ground: com − z (p̈_xy)/(g + z̈).
+    let expect = Vector3::new(com.x - 0.8 * acc.x / (G + acc.z), com.y - 0.8 * acc.y / (G + acc.z), 0.0);
+    assert_close(&r.zmp, &expect, 1e-12, "zmp");
+}
+
+#[test]
+fn double_support_inside_both_soles_needs_no_qp() {
+    let (l, rr) = (sole(0.0, 0.1), sole(0.0, -0.1));
+    let contacts = [Some(&l), Some(&rr), None, None];
+    let alpha = [ratio(0.6), ratio(0.4), ratio(0.0), ratio(0.0)];
+    // Representative point y = 0.02; ZMP 3 cm from it: every CoP moves by the same 3 cm.
+    let desired = vertical_wrench(Vector3::new(0.05, 0.05, 0.0));
+    let mut d = distributor();
+    let r = d.solve(&contacts, &desired, &alpha);
+    assert_eq!(r.status, QpStatus::NotNeeded);
+    assert_close(&r.zmp, &Vector3::new(0.05, 0.05, 0.0), 1e-12, "zmp");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. ZMP beyond the toe.
+
+#[test]
+fn zmp_beyond_the_toe_is_moved_to_the_sole_boundary() {
+    let left = sole(0.0, 0.1);
+    let contacts = [Some(&left), None, None, None];
+    let alpha = [ratio(1.0), ratio(0.0), ratio(0.0), ratio(0.0)];
+    let mut d = distributor();
+    // 5 cm beyond the toe (x = 0.12), straight ahead, and beyond the corner.
+    for (want, expect) in [
+        (Vector3::new(0.17, 0.1, 0.0), Vector3::new(0.12, 0.1, 0.0)),
+        (Vector3::new(0.17, 0.2, 0.0), Vector3::new(0.12, 0.17, 0.0)),
+        (Vector3::new(-0.20, 0.05, 0.0), Vector3::new(-0.12, 0.05, 0.0)),
+    ] {
+        let desired = vertical_wrench(want);
+        let r = d.solve(&contacts, &desired, &alpha);
+        assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
+        assert_eq!(r.status.code(), 1);
+        assert!(!r.feasible_input);
+        assert_close(&r.zmp, &expect, 1e-3, "zmp on the boundary, closest to the desired one");
+        let fz = desired.force.z;
+        assert!(((r.total.force.z - fz) / fz).abs() <= 1e-6, "f_z {} vs {fz}", r.total.force.z);
+        assert!(r.total.force.xy().norm() <= 1e-6 * fz, "no tangential force asked: {:?}", r.total.force);
+        let again = recompute_total(&r, &contacts);
+        assert_close(&again.force, &r.total.force, 1e-9 * fz, "recomputed total force");
+        assert_close(&again.moment, &r.total.moment, 1e-9 * fz, "recomputed total moment");
+        assert_eq!(zmp_on_plane(&r.total, 0.0), Some(r.zmp));
+        check_vertex_forces(&d, &r, &contacts, MU, fz);
+    }
+}
+
+#[test]
+fn zmp_beyond_the_toe_of_a_yawed_foot_with_acceleration() {
+    let yaw = Rotation3::from_axis_angle(&Vector3::z_axis(), 0.5).into_inner();
+    let foot = contact(Vector3::new(0.3, -0.2, 0.0), yaw, &SOLE);
+    let contacts = [None, Some(&foot), None, None];
+    let alpha = [ratio(0.0), ratio(1.0), ratio(0.0), ratio(0.0)];
+    // Desired ZMP 5 cm beyond the toe along the foot axis; CoM accelerating.
+    let zmp_local = Vector3::new(0.17, 0.0, 0.0);
+    let zmp = foot.position + yaw * zmp_local;
+    let acc = Vector3::new(0.8, 0.3, -0.5);
+    let com = zmp + Vector3::new(0.0, 0.0, 0.8) + 0.8 * Vector3::new(acc.x, acc.y, 0.0) / (G + acc.z);
+    let desired = centroidal_wrench(MASS, G, &com, &acc);
+    assert_close(&zmp_on_plane(&desired, 0.0).unwrap(), &zmp, 1e-12, "desired zmp");
+    let mut d = distributor();
+    let r = d.solve(&contacts, &desired, &alpha);
+    assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
+    let local = yaw.transpose() * (r.zmp - foot.position);
+    assert!((local.x - 0.12).abs() <= 1e-3 && local.y.abs() <= 1e-3, "zmp in the foot frame {local:?}");
+    let f = desired.force;
+    assert_close(&r.total.force, &f, 1e-6 * f.norm(), "force reproduced (inside the friction pyramid)");
+    let again = recompute_total(&r, &contacts);
+    assert_close(&again.moment, &r.total.moment, 1e-9 * f.norm(), "recomputed total moment");
+    check_vertex_forces(&d, &r, &contacts, MU, f.norm());
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. Double support: between the feet is feasible (convex hull) although outside both soles.
+
+#[test]
+fn double_support_zmp_between_the_feet_is_reproduced() {
+    let (l, rr) = (sole(0.0, 0.1), sole(0.0, -0.1));
+    let contacts = [Some(&l), Some(&rr), None, None];
+    let alpha = [ratio(0.9), ratio(0.1), ratio(0.0), ratio(0.0)];
+    let want = Vector3::new(0.05, 0.0, 0.0);
+    let desired = vertical_wrench(want);
+    let mut d = distributor();
+    let r = d.solve(&contacts, &desired, &alpha);
+    // The α-split would put each CoP 8 cm beside its foot centre: outside the 7 cm half-width.
+    assert!(!r.feasible_input);
+    assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
+    assert_close(&r.zmp, &want, 1e-4, "zmp");
+    assert_close(&r.total.force, &desired.force, 1e-6 * desired.force.norm(), "force");
+    let again = recompute_total(&r, &contacts);
+    assert_close(&again.moment, &r.total.moment, 1e-9 * desired.force.norm(), "recomputed moment");
+    check_vertex_forces(&d, &r, &contacts, MU, desired.force.z);
+    // Both feet push, the left one still more (ratio term).
+    assert!(r.limbs[0].force.z > r.limbs[1].force.z && r.limbs[1].force.z > 0.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. Quadruped, tangential force beyond μ.
+
+fn quadruped() -> [Contact; LIMB_COUNT] {
+    [
+        sole(0.0, 0.1),
+        sole(0.0, -0.1),
+        contact(Vector3::new(0.55, 0.2, 0.1), Matrix3::identity(), &HAND),
+        contact(Vector3::new(0.55, -0.2, 0.1), Matrix3::identity(), &HAND),
+    ]
+}
+
+#[test]
+fn quadruped_friction_beyond_mu_saturates_the_pyramids() {
+    let q = quadruped();
+    let contacts = [Some(&q[0]), Some(&q[1]), Some(&q[2]), Some(&q[3])];
+    let alpha = [ratio(0.3), ratio(0.3), ratio(0.2), ratio(0.2)];
+    let fz = MASS * G;
+    let f = Vector3::new(1.0 * fz, 0.0, fz); // needs μ = 1 > 0.7
+    let zmp = Vector3::new(0.2, 0.0, 0.04);
+    let desired = Wrench { force: f, moment: zmp.cross(&f) };
+    let mut d = distributor();
+    let r = d.solve(&contacts, &desired, &alpha);
+    assert!(!r.feasible_input);
+    assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
+    let t = r.total.force;
+    // All contacts are flat: the realisable forces are |f_x| + |f_y| ≤ μ f_z. Saturated:
+    assert!(((MU * t.z - t.x.abs() - t.y.abs()) / t.norm()).abs() <= 1e-6, "total force {t:?} not on the cone");
+    // ... at the point of the cone closest to the desired force (projection on f_x = μ f_z).
+    let u = Vector3::new(MU, 0.0, 1.0).normalize();
+    let proj = u * f.dot(&u);
+    assert_close(&t, &proj, 1e-4 * f.norm(), "closest realisable force");
+    // Every loaded vertex is on its pyramid boundary.
+    let min_slack = check_vertex_forces(&d, &r, &contacts, MU, f.norm());
+    assert!(min_slack.abs() <= 1e-6, "slack {min_slack}");
+    for i in 0..LIMB_COUNT {
+        for fv in d.vertex_forces(i) {
+            assert!((MU * fv.z - fv.x.abs() - fv.y.abs()).abs() <= 1e-6 * f.norm(), "vertex force {fv:?}");
+        }
+    }
+    let again = recompute_total(&r, &contacts);
+    assert_close(&again.force, &t, 1e-9 * f.norm(), "recomputed force");
+    assert_close(&again.moment, &r.total.moment, 1e-9 * f.norm(), "recomputed moment");
+    // The ZMP stays where it was asked (the support polygon is large).
+    assert_close(&r.zmp, &Vector3::new(zmp.x, zmp.y, r.zmp.z), 1e-3, "zmp");
+    assert!((r.zmp.z - (0.6 * 0.0 + 0.4 * 0.1)).abs() < 1e-12, "z_ref = Σ α_z p_z");
+}
+
+#[test]
+fn tilted_hand_contacts_are_handled_in_their_frames() {
+    let q = quadruped();
+    // Hands on 30° slopes facing the robot (normals tilted towards −x, ±y rolled).
+    let tilt_l = (Rotation3::from_axis_angle(&Vector3::y_axis(), -0.5) * Rotation3::from_axis_angle(&Vector3::x_axis(), 0.2))
+        .into_inner();
+    let tilt_r = (Rotation3::from_axis_angle(&Vector3::y_axis(), -0.5) * Rotation3::from_axis_angle(&Vector3::x_axis(), -0.2))
+        .into_inner();
+    let hl = contact(Vector3::new(0.5, 0.25, 0.6), tilt_l, &[[0.04, 0.04], [-0.04, 0.04], [-0.04, -0.04], [0.04, -0.04]]);
+    let hr = contact(Vector3::new(0.5, -0.25, 0.6), tilt_r, &[[0.04, 0.04], [-0.04, 0.04], [-0.04, -0.04], [0.04, -0.04]]);
+    let contacts = [Some(&q[0]), Some(&q[1]), Some(&hl), Some(&hr)];
+    let alpha = [ratio(0.3), ratio(0.3), ratio(0.2), ratio(0.2)];
+    let com = Vector3::new(0.4, 0.0, 0.7);
+    let acc = Vector3::new(0.5, 0.0, 0.0);
+    let desired = centroidal_wrench(MASS, G, &com, &acc);
+    let mut d = distributor();
+    let r = d.solve(&contacts, &desired, &alpha);
+    assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
+    // The α-split puts the feet CoPs beyond the toes, but the wrench is realisable.
+    assert_close(&r.total.force, &desired.force, 1e-5 * desired.force.norm(), "force");
+    assert_close(&r.total.moment, &desired.moment, 1e-4 * desired.force.norm(), "moment");
+    check_vertex_forces(&d, &r, &contacts, MU, desired.force.norm());
+    let zref = 0.6 * 0.0 + 0.4 * 0.6;
+    assert_eq!(Some(r.zmp), zmp_on_plane(&r.total, zref), "pseudo-ZMP on z = Σ α_z p_z");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 5. Solver reuse.
+
+#[test]
+fn solver_is_reused_while_the_contacts_do_not_change() {
+    let (l, rr) = (sole(0.0, 0.1), sole(0.0, -0.1));
+    let contacts = [Some(&l), Some(&rr), None, None];
+    let alpha = [ratio(0.9), ratio(0.1), ratio(0.0), ratio(0.0)];
+    let mut d = distributor();
+    let r = d.solve(&contacts, &vertical_wrench(Vector3::new(0.0, 0.0, 0.0)), &alpha);
+    assert_eq!(r.status, QpStatus::Solved);
+    assert_eq!(d.rebuilds(), 1);
+    for k in 0..100 {
+        let s = k as f64 / 99.0;
+        // ZMP between the feet (feasible hull), moving around; the α-split CoPs are ≥ 8 cm
+        // beside the foot centres (outside the soles), so every cycle needs the QP.
+        let want = Vector3::new(-0.1 + 0.2 * s, -0.01 + 0.01 * (6.0 * s).sin(), 0.0);
+        let desired = vertical_wrench(want);
+        let a = 0.9 + 0.05 * s;
+        let alpha = [ratio(a), ratio(1.0 - a), ratio(0.0), ratio(0.0)];
+        let r = d.solve(&contacts, &desired, &alpha);
+        assert_eq!(r.status, QpStatus::Solved, "cycle {k}: {}", r.status);
+        assert_close(&r.zmp, &want, 1e-4, "zmp");
+        assert!(((r.total.force.z - desired.force.z) / desired.force.z).abs() <= 1e-6);
+        if k % 25 == 0 {
+            // Same answer as a freshly built solver.
+            let mut fresh = distributor();
+            let f = fresh.solve(&contacts, &desired, &alpha);
+            assert_eq!(fresh.rebuilds(), 1);
+            for i in 0..2 {
+                assert_close(&r.limbs[i].force, &f.limbs[i].force, 1e-6, "reused vs fresh force");
+                assert_close(&r.limbs[i].moment, &f.limbs[i].moment, 1e-6, "reused vs fresh moment");
+            }
+        }
+    }
+    assert_eq!(d.rebuilds(), 1, "no rebuild while only the desired wrench / ratios change");
+    assert_eq!(d.qp_solves(), 101);
+    // A cheap-path cycle in between does not drop the solver.
+    let r = d.solve(&contacts, &vertical_wrench(Vector3::new(0.0, 0.05, 0.0)), &[ratio(0.5), ratio(0.5), ratio(0.0), ratio(0.0)]);
+    assert_eq!(r.status, QpStatus::NotNeeded);
+    d.solve(&contacts, &vertical_wrench(Vector3::zeros()), &alpha);
+    assert_eq!(d.rebuilds(), 1);
+    // Moving a foot is a new configuration.
+    let moved = sole(0.25, -0.1);
+    let r = d.solve(&[Some(&l), Some(&moved), None, None], &vertical_wrench(Vector3::new(0.12, 0.0, 0.0)), &alpha);
+    assert_eq!(r.status, QpStatus::Solved);
+    assert_eq!(d.rebuilds(), 2);
+    // A clone rebuilds its own solver at its first QP and gives the same result.
+    let mut c = d.clone();
+    let r2 = c.solve(&[Some(&l), Some(&moved), None, None], &vertical_wrench(Vector3::new(0.12, 0.0, 0.0)), &alpha);
+    assert_eq!(c.rebuilds(), 3);
+    assert_close(&r2.zmp, &r.zmp, 1e-9, "clone");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 6. Failure path.
+
+#[test]
+fn non_finite_input_is_rejected_and_the_previous_result_kept() {
+    let left = sole(0.0, 0.1);
+    let contacts = [Some(&left), None, None, None];
+    let alpha = [ratio(1.0), ratio(0.0), ratio(0.0), ratio(0.0)];
+    let mut d = distributor();
+    let good = d.solve(&contacts, &vertical_wrench(Vector3::new(0.2, 0.1, 0.0)), &alpha);
+    assert_eq!(good.status, QpStatus::Solved);
+
+    let mut bad = vertical_wrench(Vector3::new(0.0, 0.1, 0.0));
+    bad.force.x = f64::NAN;
+    let r = d.solve(&contacts, &bad, &alpha);
+    assert_eq!(r.status, QpStatus::InvalidInput { limb: None, field: InputField::DesiredForce });
+    assert_eq!(r.status.code(), 2);
+    assert!(!r.status.is_feasible());
+    assert_eq!((r.limbs, r.total, r.zmp), (good.limbs, good.total, good.zmp), "previous feasible result kept");
+    assert!(r.zmp.iter().all(|v| v.is_finite()));
+    assert_eq!(d.failures(), 1);
+    assert_eq!(d.last_failure(), Some(r.status));
+    assert!(r.status.to_string().contains("desired.force"), "{}", r.status);
+
+    let mut bad = vertical_wrench(Vector3::zeros());
+    bad.moment.y = f64::INFINITY;
+    assert_eq!(d.solve(&contacts, &bad, &alpha).status.code(), 2);
+    let nan_alpha = [Vector3::new(1.0, f64::NAN, 1.0), ratio(0.0), ratio(0.0), ratio(0.0)];
+    let r = d.solve(&contacts, &vertical_wrench(Vector3::zeros()), &nan_alpha);
+    assert_eq!(r.status, QpStatus::InvalidInput { limb: Some(0), field: InputField::Alpha });
+    let mut broken = left.clone();
+    broken.position.z = f64::NAN;
+    let r = d.solve(&[Some(&broken), None, None, None], &vertical_wrench(Vector3::zeros()), &alpha);
+    assert_eq!(r.status, QpStatus::InvalidInput { limb: Some(0), field: InputField::ContactPosition });
+    let mut cw = left.clone();
+    cw.vertices[..4].reverse(); // clockwise
+    let r = d.solve(&[Some(&cw), None, None, None], &vertical_wrench(Vector3::zeros()), &alpha);
+    assert_eq!(r.status, QpStatus::InvalidInput { limb: Some(0), field: InputField::ContactVertices });
+    assert_eq!(r.limbs, good.limbs);
+    assert_eq!(d.failures(), 5);
+
+    // No contact but a non-zero wrench.
+    let r = d.solve(&[None; LIMB_COUNT], &vertical_wrench(Vector3::zeros()), &alpha);
+    assert_eq!(r.status, QpStatus::NoContact);
+    assert_eq!(r.status.code(), 3);
+    assert_eq!(r.limbs, good.limbs);
+
+    // Recovery: the next valid input is solved normally.
+    let r = d.solve(&contacts, &vertical_wrench(Vector3::new(0.2, 0.1, 0.0)), &alpha);
+    assert_eq!(r.status, QpStatus::Solved);
+    assert_close(&r.zmp, &good.zmp, 1e-9, "same as before");
+}
+
+#[test]
+fn clarabel_failure_is_reported_and_the_previous_result_kept() {
+    let left = sole(0.0, 0.1);
+    let contacts = [Some(&left), None, None, None];
+    let alpha = [ratio(1.0), ratio(0.0), ratio(0.0), ratio(0.0)];
+    let settings = DistributionSettings { max_iter: 1, ..Default::default() };
+    let mut d = Distributor::new(settings).unwrap();
+    let ok = d.solve(&contacts, &vertical_wrench(Vector3::new(0.05, 0.1, 0.0)), &alpha);
+    assert_eq!(ok.status, QpStatus::NotNeeded);
+    let r = d.solve(&contacts, &vertical_wrench(Vector3::new(0.3, 0.1, 0.0)), &alpha);
+    assert_eq!(r.status, QpStatus::Failed(clarabel::solver::SolverStatus::MaxIterations), "{}", r.status);
+    assert_eq!(r.status.code(), 17);
+    assert!(r.status.code() >= 2 && !r.status.is_feasible());
+    assert_eq!((r.limbs, r.total, r.zmp), (ok.limbs, ok.total, ok.zmp));
+    assert_eq!(*d.last_feasible(), ok);
+    assert_eq!(d.failures(), 1);
+    assert!(r.status.to_string().contains("MaxIterations"));
+    // Raising the limit (solver rebuilt) solves it.
+    d.set_settings(DistributionSettings::default()).unwrap();
+    let r = d.solve(&contacts, &vertical_wrench(Vector3::new(0.3, 0.1, 0.0)), &alpha);
+    assert_eq!(r.status, QpStatus::Solved);
+    assert_eq!(d.rebuilds(), 2);
+}
+
+#[test]
+fn settings_are_validated_field_by_field() {
+    let base = DistributionSettings::default();
+    assert_eq!(base.friction, 0.7);
+    assert_eq!(base.ratio_weight, 1e-3);
+    base.validate().unwrap();
+    let field = |s: DistributionSettings| match s.validate() {
+        Err(DistributionError::Invalid { field, .. }) => field,
+        Ok(()) => "ok",
+    };
+    assert_eq!(field(DistributionSettings { friction: 0.0, ..base }), "friction");
+    assert_eq!(field(DistributionSettings { friction: f64::NAN, ..base }), "friction");
+    assert_eq!(field(DistributionSettings { ratio_weight: -1.0, ..base }), "ratio_weight");
+    let mut w = base.wrench_weight;
+    w[4] = 0.0;
+    assert_eq!(field(DistributionSettings { wrench_weight: w, ..base }), "wrench_weight[4]");
+    assert_eq!(field(DistributionSettings { regularization: 0.0, ..base }), "regularization");
+    assert_eq!(field(DistributionSettings { max_iter: 0, ..base }), "max_iter");
+    let e = Distributor::new(DistributionSettings { friction: -1.0, ..base }).unwrap_err();
+    assert!(e.to_string().contains("friction"));
+    assert_eq!(e.static_message(), "must be finite and > 0");
+    let mut d = Distributor::new(base).unwrap();
+    assert!(d.set_friction(f64::INFINITY).is_err());
+    assert_eq!(d.settings().friction, 0.7);
+    d.set_friction(0.5).unwrap();
+    assert_eq!(d.settings().friction, 0.5);
+}
+
+#[test]
+fn status_codes_are_stable() {
+    use clarabel::solver::SolverStatus as S;
+    let codes = [
+        (QpStatus::NotNeeded, 0),
+        (QpStatus::Solved, 1),
+        (QpStatus::InvalidInput { limb: None, field: InputField::Alpha }, 2),
+        (QpStatus::NoContact, 3),
+        (QpStatus::SetupFailed, 4),
+        (QpStatus::Panicked, 5),
+        (QpStatus::NonFiniteSolution, 6),
+        (QpStatus::Failed(S::PrimalInfeasible), 12),
+        (QpStatus::Failed(S::AlmostSolved), 14),
+        (QpStatus::Failed(S::MaxIterations), 17),
+        (QpStatus::Failed(S::NumericalError), 19),
+    ];
+    for (s, c) in codes {
+        assert_eq!(s.code(), c, "{s}");
+        assert_eq!(s.is_feasible(), c <= 1);
+        assert!(!s.to_string().is_empty());
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 7. Allocations.
+
+#[test]
+fn cheap_path_does_not_allocate_and_qp_resolve_allocations_are_bounded() {
+    let q = quadruped();
+    let contacts = [Some(&q[0]), Some(&q[1]), Some(&q[2]), Some(&q[3])];
+    let alpha = [ratio(0.3), ratio(0.3), ratio(0.2), ratio(0.2)];
+    let mut d = distributor();
+    // At the representative point Σ α_z p_i: every CoP at its contact origin.
+    let inside = vertical_wrench(Vector3::new(0.22, 0.0, 0.04));
+    assert_eq!(d.solve(&contacts, &inside, &alpha).status, QpStatus::NotNeeded);
+    let before = allocated();
+    for k in 0..1000 {
+        let w = vertical_wrench(Vector3::new(0.22 + 1e-5 * k as f64, 0.0, 0.04));
+        let r = d.solve(&contacts, &w, &alpha);
+        assert_eq!(r.status, QpStatus::NotNeeded);
+    }
+    let after = allocated();
+    assert_eq!((after.0 - before.0, after.1 - before.1), (0, 0), "cheap path allocated");
+
+    // QP path: first solve builds the solver (allocates), re-solves reuse it.
+    let outside = |k: usize| vertical_wrench(Vector3::new(0.9 + 0.001 * k as f64, 0.0, 0.04));
+    let b0 = allocated();
+    assert_eq!(d.solve(&contacts, &outside(0), &alpha).status, QpStatus::Solved);
+    let b1 = allocated();
+    let n = 20;
+    for k in 1..=n {
+        assert_eq!(d.solve(&contacts, &outside(k), &alpha).status, QpStatus::Solved);
+    }
+    let b2 = allocated();
+    assert_eq!(d.rebuilds(), 1);
+    let per_solve = ((b2.0 - b1.0) as f64 / n as f64, (b2.1 - b1.1) as f64 / n as f64);
+    println!(
+        "QP 4 limbs (4+4+3+3 vertices, 56 λ): rebuild {} allocations / {} bytes; \
+         re-solve {:.1} allocations / {:.0} bytes per cycle (all inside clarabel)",
+        b1.0 - b0.0,
+        b1.1 - b0.1,
+        per_solve.0,
+        per_solve.1
+    );
+    assert!(per_solve.0 <= 64.0 && per_solve.1 <= 16384.0, "QP re-solve allocates {per_solve:?}");
+
+    // Failure path with invalid input does not allocate either.
+    let mut bad = inside;
+    bad.force.z = f64::NAN;
+    let c0 = allocated();
+    let r = d.solve(&contacts, &bad, &alpha);
+    assert_eq!(allocated(), c0);
+    assert_eq!(r.status.code(), 2);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Timing report (not asserted): `cargo test --release --test distribution -- --ignored --nocapture`.
+
+#[test]
+#[ignore = "timing report, run with --release --ignored --nocapture"]
+fn report_qp_timing() {
+    use std::time::Instant;
+    let square = [[0.04, 0.04], [-0.04, 0.04], [-0.04, -0.04], [0.04, -0.04]];
+    let q = quadruped();
+    let hl = contact(Vector3::new(0.55, 0.2, 0.1), Matrix3::identity(), &square);
+    let hr = contact(Vector3::new(0.55, -0.2, 0.1), Matrix3::identity(), &square);
+    type Case<'a> = (&'a str, [Option<&'a Contact>; LIMB_COUNT], [Vector3<f64>; LIMB_COUNT], f64);
+    let cases: [Case; 2] = [
+        ("2 limbs x 4 vertices (32 λ)", [Some(&q[0]), Some(&q[1]), None, None], [ratio(0.9), ratio(0.1), ratio(0.0), ratio(0.0)], 0.0),
+        (
+            "4 limbs x 4 vertices (64 λ)",
+            [Some(&q[0]), Some(&q[1]), Some(&hl), Some(&hr)],
+            [ratio(0.3), ratio(0.3), ratio(0.2), ratio(0.2)],
+            0.9,
+        ),
+    ];
+    for (name, contacts, alpha, x0) in cases {
+        let mut d = distributor();
+        let mut times = Vec::with_capacity(2000);
+        let mut iters = 0u64;
+        for k in 0..2000 {
+            let s = (k % 200) as f64 / 200.0;
+            let w = vertical_wrench(Vector3::new(x0 + 0.3 * s, -0.02 + 0.02 * (7.0 * s).sin(), 0.0));
+            let t = Instant::now();
+            let r = d.solve(&contacts, &w, &alpha);
+            let dt = t.elapsed();
+            assert_eq!(r.status, QpStatus::Solved, "{name}");
+            if k > 0 {
+                times.push(dt.as_secs_f64() * 1e6);
+                iters += d.last_iterations() as u64;
+            }
+        }
+        times.sort_by(|a, b| a.total_cmp(b));
+        let mean = times.iter().sum::<f64>() / times.len() as f64;
+        println!(
+            "{name}: mean {mean:.1} µs, median {:.1} µs, p99 {:.1} µs, max {:.1} µs, {:.1} iterations",
+            times[times.len() / 2],
+            times[times.len() * 99 / 100],
+            times[times.len() - 1],
+            iters as f64 / times.len() as f64
+        );
+        // Cheap path.
+        let w = vertical_wrench(Vector3::new(0.0, 0.0, 0.0));
+        let alpha = [ratio(0.5), ratio(0.5), ratio(0.0), ratio(0.0)];
+        let both = [contacts[0], contacts[1], None, None];
+        let t = Instant::now();
+        for _ in 0..100_000 {
+            std::hint::black_box(d.solve(std::hint::black_box(&both), &w, &alpha));
+        }
+        println!("  cheap check (2 limbs): {:.3} µs per call", t.elapsed().as_secs_f64() * 1e6 / 100_000.0);
+    }
+}

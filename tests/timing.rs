@@ -1,0 +1,171 @@
+//! Contact-timing adjustment (§III-C), reproducing Fig. 8 (a)-(c), missed contacts and
+//! the trot rule, with a scripted contact signal "provided without dynamical simulation"
+//! as in §IV-A.
+
+mod common;
+use common::*;
+use multicontact_com::generator::limb::Limb;
+use multicontact_com::generator::params::Params;
+use multicontact_com::generator::plan::Plan;
+use multicontact_com::generator::Output;
+
+const DT: f64 = 0.005;
+/// Largest CoM acceleration of these walks [m/s²]: ω² (≈ 12.3 s⁻² at 0.8 m) times the largest
+/// CoM-ZMP distance (≈ 0.4 m). Velocity continuity means |Δv| ≤ A_MAX·ΔT every cycle.
+const A_MAX: f64 = 5.0;
+
+/// The scripted signal is the detection itself: no debounce delay.
+fn params() -> Params {
+    Params { contact_debounce: 1, ..Params::default() }
+}
+
+/// Single-support phases of the Fig. 8 plan.
+const SS: [usize; 7] = [1, 3, 5, 7, 9, 11, 13];
+
+fn fig8_plan() -> Plan {
+    // Paper Fig. 8: single support 0.8 s (±0.2 s).
+    Plan::from_toml_str(&biped_toml(0.8, 0.2, 6, 0.2)).unwrap()
+}
+
+/// Phase index of the first single support (phase 1) and its actual duration.
+fn phase_duration(o: &[Output], j: usize) -> f64 {
+    let ts: Vec<f64> = o.iter().filter(|o| o.phase == j).map(|o| o.time).collect();
+    ts.last().unwrap() - ts.first().unwrap() + DT
+}
+
+/// Mean of (generated − planned ZMP) along the CoM velocity over [t0, t1) [m].
+fn mean_deviation(o: &[Output], t0: f64, t1: f64) -> f64 {
+    let w: Vec<f64> = o
+        .iter()
+        .filter(|o| o.time >= t0 - 1e-9 && o.time < t1 - 1e-9)
+        .map(|o| (o.zmp.xy() - o.planned_zmp.xy()).dot(&o.com_vel.xy().normalize()))
+        .collect();
+    w.iter().sum::<f64>() / w.len() as f64
+}
+
+fn run(landing_at: Option<f64>) -> Scripted<impl Fn(Limb, usize, f64) -> bool> {
+    // Every single support lands at `landing_at` s after its start (None: never).
+    let mut s = Scripted::new(fig8_plan(), params(), move |_l, j, t_in| {
+        j % 2 == 1 && landing_at.is_some_and(|ta| t_in >= ta - 1e-9) || j % 2 == 0
+    });
+    s.run_to_end(2.0);
+    s
+}
+
+fn nominal() -> Vec<Output> {
+    run(Some(0.8)).out
+}
+
+#[test]
+fn fig8a_on_time_contacts_keep_the_plan_and_track_the_zmp() {
+    let s = run(Some(0.8));
+    for j in SS {
+        assert!((phase_duration(&s.out, j) - 0.8).abs() < DT / 2.0, "phase {j}: {}", phase_duration(&s.out, j));
+    }
+    let worst = s.out.iter().filter(|o| o.time > 0.5).map(|o| (o.zmp.xy() - o.planned_zmp.xy()).norm()).fold(0.0, f64::max);
+    assert!(worst < 0.01, "|ZMP − planned| = {worst}");
+    assert_eq!(s.out.last().unwrap().missed_contacts, 0);
+}
+
+#[test]
+fn fig8b_early_contact_shortens_single_support_and_accelerates_the_com() {
+    let nom = nominal();
+    let s = run(Some(0.6));
+    for j in SS {
+        let d = phase_duration(&s.out, j);
+        assert!((d - 0.6).abs() <= DT + 1e-9, "single support {j} lasted {d} s, expected 0.6 ± ΔT");
+    }
+    // Later phases shift earlier: the final standing phase starts 7 × 0.2 s earlier.
+    let start = |o: &[Output], j: usize| o.iter().find(|o| o.phase == j).unwrap().time;
+    let last = s.out.last().unwrap().phase;
+    let shift = start(&s.out, last) - start(&nom, last);
+    assert!((shift + 0.2 * SS.len() as f64).abs() <= SS.len() as f64 * DT + 1e-9, "final phase shifted by {shift} s");
+    assert!((s.out.last().unwrap().timing_shift - shift).abs() < 1e-9);
+    assert!(max_dv(&s.out) <= A_MAX * DT, "CoM velocity jump {}", max_dv(&s.out));
+    // Right after each early contact the generated ZMP moves away from the planned one
+    // against the CoM velocity, which accelerates the CoM (Fig. 8(b)).
+    for j in SS {
+        let t_land = start(&s.out, j + 1);
+        let dev = mean_deviation(&s.out, t_land, t_land + 0.1);
+        assert!(dev < -1e-4, "phase {j}: generated − planned ZMP along v = {dev} (expected < 0)");
+    }
+    // The walk still ends at its goal (the early landings were 4 cm high: compare x, y).
+    let (a, b) = (s.out.last().unwrap(), nom.last().unwrap());
+    assert!((a.com.xy() - b.com.xy()).norm() < 1e-3);
+    let _ = nom;
+}
+
+#[test]
+fn fig8c_late_contact_extends_single_support_one_cycle_at_a_time() {
+    let nom = nominal();
+    let s = run(Some(1.0));
+    for j in SS {
+        let d = phase_duration(&s.out, j);
+        assert!((d - 1.0).abs() <= DT + 1e-9, "single support {j} lasted {d} s, expected 1.0 ± ΔT");
+    }
+    // Extension happens by one ΔT per cycle.
+    for w in s.out.windows(2) {
+        let ds = w[1].timing_shift - w[0].timing_shift;
+        assert!(ds.abs() < 1e-9 || (ds - DT).abs() < 1e-9, "timing shift jumped by {ds} at t={}", w[1].time);
+    }
+    assert!(max_dv(&s.out) <= A_MAX * DT, "CoM velocity jump {}", max_dv(&s.out));
+    // While waiting for the contact the generated ZMP overshoots the planned one in the
+    // direction of the CoM velocity, which decelerates the CoM (Fig. 8(c)).
+    let start = |o: &[Output], j: usize| o.iter().find(|o| o.phase == j).unwrap().time;
+    // (The closing step, SS[6], only brings the feet together: no forward velocity.)
+    for j in SS[..6].iter().copied() {
+        let t_nom_end = start(&s.out, j) + 0.8;
+        let dev = mean_deviation(&s.out, t_nom_end, t_nom_end + 0.2);
+        assert!(dev > 1e-4, "phase {j}: generated − planned ZMP along v = {dev} (expected > 0)");
+    }
+    assert_eq!(s.out.last().unwrap().missed_contacts, 0);
+    assert!((s.out.last().unwrap().com.xy() - nom.last().unwrap().com.xy()).norm() < 1e-3);
+}
+
+#[test]
+fn no_contact_ends_the_phase_at_its_maximum_and_is_reported() {
+    let nom = nominal();
+    // Only the first single support never gets its contact.
+    let mut s = Scripted::new(fig8_plan(), params(), |_l, j, t_in| j != 1 && (j % 2 == 0 || t_in >= 0.8 - 1e-9));
+    s.run_to_end(2.0);
+    let d = phase_duration(&s.out, 1);
+    assert!((d - 1.0).abs() <= DT + 1e-9, "phase lasted {d} s, expected nominal + 0.2 s");
+    let o = s.out.last().unwrap();
+    assert_eq!(o.missed_contacts, 1);
+    assert!(all_finite(&s.out));
+    assert!((o.com.xy() - nom.last().unwrap().com.xy()).norm() < 1e-3, "walk did not continue to its goal");
+}
+
+#[test]
+fn trot_phase_ends_only_when_both_swing_limbs_have_landed() {
+    let plan = Plan::default_plan();
+    // Find the first trot two-limb phase (one hand and the opposite foot in contact).
+    let j = (0..plan.phases.len())
+        .find(|&j| {
+            let c = plan.in_contact(j);
+            c.iter().filter(|&&x| x).count() == 2 && (c[Limb::LeftHand.index()] || c[Limb::RightHand.index()])
+        })
+        .unwrap();
+    let nominal = plan.phases[j].duration;
+    // In that phase one limb lands 0.1 s early, the other 0.1 s late.
+    let swing: Vec<Limb> = Limb::ALL.into_iter().filter(|l| !plan.in_contact(j)[l.index()]).collect();
+    let (first, second) = (swing[0], swing[1]);
+    let durations: Vec<f64> = plan.phases.iter().map(|p| p.duration).collect();
+    let mut s = Scripted::new(plan, params(), move |l, k, t_in| {
+        if k != j {
+            return t_in >= durations[k] - 1e-9;
+        }
+        if l == first {
+            t_in >= nominal - 0.1
+        } else {
+            assert_eq!(l, second);
+            t_in >= nominal + 0.1
+        }
+    });
+    s.run_to_end(1.0);
+    let d = phase_duration(&s.out, j);
+    assert!((d - (nominal + 0.1)).abs() <= 2.0 * DT + 1e-9, "trot phase lasted {d} s, expected {} s", nominal + 0.1);
+    assert_eq!(s.out.last().unwrap().missed_contacts, 0);
+    assert!(max_dv(&s.out) <= A_MAX * DT);
+}
+
