@@ -1,2 +1,3 @@
 //! Multi-contact CoM generator.
+pub mod fmi;
 pub mod generator;

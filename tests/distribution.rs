@@ -586,10 +586,34 @@ fn cheap_path_does_not_allocate_and_qp_resolve_allocations_are_bounded() {
 // ---------------------------------------------------------------------------------------------
 // Timing report (not asserted): `cargo test --release --test distribution -- --ignored --nocapture`.
 
+/// CPU time of this thread [s] (Linux: CLOCK_THREAD_CPUTIME_ID, so that time spent waiting
+/// for the CPU on a loaded machine is not counted); wall-clock time elsewhere.
+fn thread_time() -> f64 {
+    #[cfg(all(target_os = "linux", target_pointer_width = "64"))]
+    {
+        #[repr(C)]
+        struct Timespec {
+            sec: i64,
+            nsec: i64,
+        }
+        unsafe extern "C" {
+            fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+        }
+        const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+        let mut ts = Timespec { sec: 0, nsec: 0 };
+        // SAFETY: valid pointer to a timespec-layout struct.
+        if unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0 {
+            return ts.sec as f64 + ts.nsec as f64 * 1e-9;
+        }
+    }
+    use std::sync::OnceLock;
+    static T0: OnceLock<std::time::Instant> = OnceLock::new();
+    T0.get_or_init(std::time::Instant::now).elapsed().as_secs_f64()
+}
+
 #[test]
 #[ignore = "timing report, run with --release --ignored --nocapture"]
 fn report_qp_timing() {
-    use std::time::Instant;
     let square = [[0.04, 0.04], [-0.04, 0.04], [-0.04, -0.04], [0.04, -0.04]];
     let q = quadruped();
     let hl = contact(Vector3::new(0.55, 0.2, 0.1), Matrix3::identity(), &square);
@@ -604,39 +628,42 @@ fn report_qp_timing() {
             0.9,
         ),
     ];
+    const BATCH: usize = 50;
     for (name, contacts, alpha, x0) in cases {
         let mut d = distributor();
-        let mut times = Vec::with_capacity(2000);
-        let mut iters = 0u64;
-        for k in 0..2000 {
+        let w = |k: usize| {
             let s = (k % 200) as f64 / 200.0;
-            let w = vertical_wrench(Vector3::new(x0 + 0.3 * s, -0.02 + 0.02 * (7.0 * s).sin(), 0.0));
-            let t = Instant::now();
-            let r = d.solve(&contacts, &w, &alpha);
-            let dt = t.elapsed();
-            assert_eq!(r.status, QpStatus::Solved, "{name}");
-            if k > 0 {
-                times.push(dt.as_secs_f64() * 1e6);
+            vertical_wrench(Vector3::new(x0 + 0.3 * s, -0.02 + 0.02 * (7.0 * s).sin(), 0.0))
+        };
+        assert_eq!(d.solve(&contacts, &w(0), &alpha).status, QpStatus::Solved);
+        let mut batches = Vec::with_capacity(40);
+        let mut iters = 0u64;
+        for b in 0..40 {
+            let t = thread_time();
+            for k in 0..BATCH {
+                let r = d.solve(&contacts, &w(b * BATCH + k), &alpha);
+                assert_eq!(r.status, QpStatus::Solved, "{name}");
                 iters += d.last_iterations() as u64;
             }
+            batches.push((thread_time() - t) * 1e6 / BATCH as f64);
         }
-        times.sort_by(|a, b| a.total_cmp(b));
-        let mean = times.iter().sum::<f64>() / times.len() as f64;
+        batches.sort_by(|a, b| a.total_cmp(b));
         println!(
-            "{name}: mean {mean:.1} µs, median {:.1} µs, p99 {:.1} µs, max {:.1} µs, {:.1} iterations",
-            times[times.len() / 2],
-            times[times.len() * 99 / 100],
-            times[times.len() - 1],
-            iters as f64 / times.len() as f64
+            "{name}: thread CPU time per QP cycle: best batch {:.1} µs, median batch {:.1} µs, worst batch {:.1} µs; \
+             {:.1} clarabel iterations",
+            batches[0],
+            batches[batches.len() / 2],
+            batches[batches.len() - 1],
+            iters as f64 / (40 * BATCH) as f64
         );
         // Cheap path.
         let w = vertical_wrench(Vector3::new(0.0, 0.0, 0.0));
         let alpha = [ratio(0.5), ratio(0.5), ratio(0.0), ratio(0.0)];
         let both = [contacts[0], contacts[1], None, None];
-        let t = Instant::now();
+        let t = thread_time();
         for _ in 0..100_000 {
             std::hint::black_box(d.solve(std::hint::black_box(&both), &w, &alpha));
         }
-        println!("  cheap check (2 limbs): {:.3} µs per call", t.elapsed().as_secs_f64() * 1e6 / 100_000.0);
+        println!("  cheap check (2 limbs): {:.3} µs per call", (thread_time() - t) * 1e6 / 100_000.0);
     }
 }

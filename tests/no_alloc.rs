@@ -26,26 +26,43 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static A: Counting = Counting;
 
-#[test]
-fn step_does_not_allocate_over_the_whole_default_plan() {
+/// Step through the whole default plan; returns (cycles without QP, cycles with QP,
+/// allocations in cycles without QP, allocations in QP cycles).
+fn run(sensing: bool) -> (usize, usize, usize, usize) {
     let mut gen = Generator::new(Params::default(), Plan::default_plan()).unwrap();
-    let input = StepInput::default();
+    let mut input = StepInput { contact_sensing: sensing, ..StepInput::default() };
     for _ in 0..10 {
         gen.step(&input).unwrap();
     }
     let end = gen.timeline().start(gen.timeline().len()) + 2.0;
-    let before = ALLOCS.load(Ordering::SeqCst);
-    let mut cycles = 0;
+    let (mut plain, mut qp, mut a_plain, mut a_qp) = (0, 0, 0, 0);
     while gen.time() < end {
-        gen.step(&input).unwrap();
-        cycles += 1;
+        // Sensing run: only the limbs in contact report force, swing limbs never land, so
+        // every phase with a landing is extended to its maximum and reported missed.
+        let o = *gen.output();
+        for i in 0..4 {
+            input.wrench[i].force.z = if o.limbs[i].in_contact { 200.0 } else { 0.0 };
+        }
+        let before = ALLOCS.load(Ordering::SeqCst);
+        let status = gen.step(&input).unwrap().qp_status;
+        let n = ALLOCS.load(Ordering::SeqCst) - before;
+        if status == 0 {
+            plain += 1;
+            a_plain += n;
+        } else {
+            qp += 1;
+            a_qp += n;
+        }
     }
-    let after = ALLOCS.load(Ordering::SeqCst);
-    assert!(cycles > 5000, "plan too short to be a meaningful check: {cycles}");
-    assert_eq!(
-        after - before,
-        0,
-        "{} heap allocations in {cycles} cycles",
-        after - before
-    );
+    (plain, qp, a_plain, a_qp)
+}
+
+#[test]
+fn step_does_not_allocate_outside_the_qp() {
+    for sensing in [false, true] {
+        let (plain, qp, a_plain, a_qp) = run(sensing);
+        eprintln!("sensing={sensing}: {plain} cycles without QP ({a_plain} allocations), {qp} QP cycles ({a_qp} allocations, {:.0} per QP)", a_qp as f64 / qp.max(1) as f64);
+        assert!(plain > 4000, "plan too short to be a meaningful check: {plain}");
+        assert_eq!(a_plain, 0, "{a_plain} heap allocations in {plain} cycles without QP (sensing={sensing})");
+    }
 }

@@ -5,10 +5,18 @@
 //! (x = [x, ẋ, ẍ], jerk input, p = x − (z_c/g) ẍ, constant z_c, ΔT sampling). Condensed
 //! over the horizon i = 1..=F:
 //!   p_{k+i} = C A^i x_k + Σ_{j<i} C A^{i−1−j} B u_{k+j},  i.e.  p = S x_k + T U,
-//! with T lower-triangular Toeplitz (F×F) and U the F jerks (decision variables). The QP
-//!   minimise  Σ_i (p_{k+i} − p_ref,k+i)² + r Σ_j u_{k+j}²
+//! with T lower-triangular Toeplitz (F×F) and U the F jerks (decision variables); likewise
+//! the CoM velocity ẋ = S_v x_k + T_v U. The QP
+//!   minimise  Σ_i (p_{k+i} − p_ref,k+i)² + q_v Σ_i ẋ_{k+i}² + r Σ_j u_{k+j}²
 //!   s.t.      p_ref,k+i − β ≤ p_{k+i} ≤ p_ref,k+i + β      (β = 0.1 m, 2F box inequalities)
-//! has the dense F×F Hessian 2(TᵀT + rI) and the dense 2F×F constraint matrix [T; −T].
+//! has the dense F×F Hessian 2(TᵀT + q_v T_vᵀT_v + rI) and the dense 2F×F constraint matrix
+//! [T; −T].
+//!
+//! The small CoM-velocity weight q_v is needed for a *working* controller: the ZMP-only cost
+//! is blind to the divergent mode x ∝ e^{ωt} (its ZMP x − (z_c/g)ẍ is 0), and with the jerk
+//! regularisation alone the receding-horizon loop lets the CoM run away for horizons up to
+//! F = 160 (0.8 s); it only tracks at F = 320. The term changes neither the size nor the
+//! structure of the QP.
 //! Each cycle builds the whole problem as clarabel `CscMatrix`es from the current state and
 //! reference window (a real MPC with changing references does this), solves it with a fresh
 //! `DefaultSolver`, checks `SolverStatus::Solved` (fails loudly otherwise), applies the first
@@ -30,7 +38,13 @@ pub struct CondensedMpc {
     s: Vec<[f64; 3]>,
     /// Toeplitz column h_m = C A^m B, m = 0..F−1 (T[i][j] = h_{i−j}).
     h: Vec<f64>,
-    /// Upper triangle of the Hessian 2(TᵀT + rI), column-major (column j: rows 0..=j).
+    /// Toeplitz column of T_v: hv_m = C_v A^m B, C_v = [0, 1, 0].
+    hv: Vec<f64>,
+    /// Rows C_v A^i, i = 1..=F.
+    sv: Vec<[f64; 3]>,
+    /// Velocity weight q_v.
+    qv: f64,
+    /// Upper triangle of the Hessian 2(TᵀT + q_v T_vᵀT_v + rI), column-major (column j: rows 0..=j).
     hess: Vec<f64>,
     bound: f64,
     x: [[f64; 3]; 2],
@@ -46,9 +60,11 @@ pub struct CondensedMpc {
 }
 
 impl CondensedMpc {
-    /// MPC with horizon `f`, period `dt`, CoM height `zc`, gravity `g`, jerk weight `r`, ZMP
-    /// band ±`bound` around the reference; at rest over `init` with the whole window `init`.
-    pub fn new(f: usize, dt: f64, zc: f64, g: f64, r: f64, bound: f64, init: [f64; 2]) -> Self {
+    /// MPC with horizon `f`, period `dt`, CoM height `zc`, gravity `g`, jerk weight `r`, CoM
+    /// velocity weight `qv`, ZMP band ±`bound` around the reference; at rest over `init` with
+    /// the whole window `init`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(f: usize, dt: f64, zc: f64, g: f64, r: f64, qv: f64, bound: f64, init: [f64; 2]) -> Self {
         let a = [[1.0, dt, dt * dt / 2.0], [0.0, 1.0, dt], [0.0, 0.0, 1.0]];
         let b = [dt * dt * dt / 6.0, dt * dt / 2.0, dt];
         let c = [1.0, 0.0, -zc / g];
@@ -60,22 +76,29 @@ impl CondensedMpc {
             o
         };
         let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-        // CA^m for m = 0..=F.
-        let mut cam = Vec::with_capacity(f + 1);
-        cam.push(c);
-        for m in 0..f {
-            let next = mul_row(cam[m]);
-            cam.push(next);
-        }
+        // row·A^m for m = 0..=F.
+        let powers = |row: [f64; 3]| {
+            let mut v = Vec::with_capacity(f + 1);
+            v.push(row);
+            for m in 0..f {
+                let next = mul_row(v[m]);
+                v.push(next);
+            }
+            v
+        };
+        let cam = powers(c);
+        let cvam = powers([0.0, 1.0, 0.0]);
         let s: Vec<[f64; 3]> = cam[1..].to_vec();
+        let sv: Vec<[f64; 3]> = cvam[1..].to_vec();
         let h: Vec<f64> = (0..f).map(|m| dot(cam[m], b)).collect();
-        // (TᵀT)_{jl} = Σ_{i ≥ max(j,l)} h_{i−j} h_{i−l}.
+        let hv: Vec<f64> = (0..f).map(|m| dot(cvam[m], b)).collect();
+        // (TᵀT)_{jl} = Σ_{i ≥ max(j,l)} h_{i−j} h_{i−l}, likewise T_vᵀT_v.
         let mut hess = Vec::with_capacity(f * (f + 1) / 2);
         for l in 0..f {
             for j in 0..=l {
                 let mut sum = 0.0;
                 for i in l..f {
-                    sum += h[i - j] * h[i - l];
+                    sum += h[i - j] * h[i - l] + qv * hv[i - j] * hv[i - l];
                 }
                 if j == l {
                     sum += r;
@@ -91,6 +114,9 @@ impl CondensedMpc {
             c,
             s,
             h,
+            hv,
+            sv,
+            qv,
             hess,
             bound,
             x: [[init[0], 0.0, 0.0], [init[1], 0.0, 0.0]],
@@ -134,8 +160,12 @@ impl CondensedMpc {
         let w = &self.refs[a][self.head..self.head + f];
         // Free response minus reference: e_i = C A^{i+1} x − p_ref,k+1+i.
         let e: Vec<f64> = (0..f).map(|i| self.s[i][0] * x[0] + self.s[i][1] * x[1] + self.s[i][2] * x[2] - w[i]).collect();
-        // q = 2 Tᵀ e.
-        let q: Vec<f64> = (0..f).map(|j| 2.0 * (j..f).map(|i| self.h[i - j] * e[i]).sum::<f64>()).collect();
+        // Free velocity response ev_i = C_v A^{i+1} x.
+        let ev: Vec<f64> = (0..f).map(|i| self.sv[i][0] * x[0] + self.sv[i][1] * x[1] + self.sv[i][2] * x[2]).collect();
+        // q = 2 (Tᵀ e + q_v T_vᵀ ev).
+        let q: Vec<f64> = (0..f)
+            .map(|j| 2.0 * (j..f).map(|i| self.h[i - j] * e[i] + self.qv * self.hv[i - j] * ev[i]).sum::<f64>())
+            .collect();
         // P: upper triangle of the dense Hessian.
         let mut colptr = Vec::with_capacity(f + 1);
         let mut rowval = Vec::with_capacity(self.hess.len());

@@ -68,7 +68,10 @@ impl fmt::Display for ArgError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ArgError::Null(name) => write!(f, "argument `{name}` is NULL"),
-            ArgError::TooLong(name, n) => write!(f, "argument `{name}` = {n} exceeds {MAX_NVR} (corrupted argument?)"),
+            ArgError::TooLong(name, n) => write!(
+                f,
+                "argument `{name}` = {n} exceeds {MAX_NVR} (corrupted argument?)"
+            ),
         }
     }
 }
@@ -149,8 +152,12 @@ impl ParamValues {
     /// Convert to the core's [`Params`] and validate; the error names the FMI variable.
     pub fn to_params(&self, table: &Table) -> Result<Params, String> {
         let name = |a| table.name_of(a).to_string();
-        if !(self.dt.is_finite() && self.dt > 0.0) {
-            return Err(format!("parameter `{}` = {}: must be > 0 s", name(Access::Dt), self.dt));
+        if !self.dt.is_finite() || self.dt <= 0.0 {
+            return Err(format!(
+                "parameter `{}` = {}: must be > 0 s",
+                name(Access::Dt),
+                self.dt
+            ));
         }
         let steps = self.preview_time / self.dt;
         let n = steps.round();
@@ -173,7 +180,11 @@ impl ParamValues {
             ));
         }
         let debounce = u32::try_from(self.contact_debounce).map_err(|_| {
-            format!("parameter `{}` = {}: must be >= 0 cycles", name(Access::ContactDebounce), self.contact_debounce)
+            format!(
+                "parameter `{}` = {}: must be >= 0 cycles",
+                name(Access::ContactDebounce),
+                self.contact_debounce
+            )
         })?;
         let p = Params {
             mass: self.mass,
@@ -188,7 +199,6 @@ impl ParamValues {
             timing_margin: self.timing_margin,
             landing_speed: self.landing_speed,
             friction: self.friction,
-            ..Params::default()
         };
         p.validate().map_err(|e| param_error(table, &e, self))?;
         Ok(p)
@@ -198,13 +208,24 @@ impl ParamValues {
 /// A core parameter error in FMI terms.
 fn param_error(table: &Table, e: &ParamError, values: &ParamValues) -> String {
     match e {
-        ParamError::OutOfRange { field: "preview_steps", value, message } => format!(
+        ParamError::OutOfRange {
+            field: "preview_steps",
+            value,
+            message,
+        } => format!(
             "parameter `{}` = {} s ({value} control periods): {message}",
             table.name_of(Access::PreviewTime),
             values.preview_time
         ),
-        ParamError::OutOfRange { field, value, message } => {
-            format!("parameter `{}` = {value}: {message}", table.fmi_name_of_core_field(field))
+        ParamError::OutOfRange {
+            field,
+            value,
+            message,
+        } => {
+            format!(
+                "parameter `{}` = {value}: {message}",
+                table.fmi_name_of_core_field(field)
+            )
         }
         ParamError::Fixed { field, old, new } => format!(
             "parameter `{}` is fixed after initialization (was {old}, got {new})",
@@ -339,12 +360,20 @@ impl Model {
         for v in table.variables() {
             match &v.start {
                 Some(Start::Real(x)) => {
-                    if let Some(slot) = m.params.real_mut(v.access).or_else(|| m.inputs.real_mut(v.access)) {
+                    if let Some(slot) = m
+                        .params
+                        .real_mut(v.access)
+                        .or_else(|| m.inputs.real_mut(v.access))
+                    {
                         *slot = *x;
                     }
                 }
-                Some(Start::Integer(i)) if v.access == Access::ContactDebounce => m.params.contact_debounce = *i,
-                Some(Start::Boolean(b)) if v.access == Access::ContactSensing => m.params.contact_sensing = *b,
+                Some(Start::Integer(i)) if v.access == Access::ContactDebounce => {
+                    m.params.contact_debounce = *i
+                }
+                Some(Start::Boolean(b)) if v.access == Access::ContactSensing => {
+                    m.params.contact_sensing = *b
+                }
                 Some(Start::String(s)) if v.access == Access::Plan => m.plan = s.clone(),
                 _ => {}
             }
@@ -430,13 +459,18 @@ pub struct Instance {
 
 impl fmt::Debug for Instance {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("Instance").field("name", &self.name).field("state", &self.model.state).finish()
+        f.debug_struct("Instance")
+            .field("name", &self.name)
+            .field("state", &self.model.state)
+            .finish()
     }
 }
 
 /// Parse `fmuResourceLocation` (a `file:` URI) into a directory path.
 pub fn resource_dir(uri: &str) -> Option<PathBuf> {
-    let rest = uri.strip_prefix("file://").or_else(|| uri.strip_prefix("file:"))?;
+    let rest = uri
+        .strip_prefix("file://")
+        .or_else(|| uri.strip_prefix("file:"))?;
     // `file://localhost/x`, `file:///x` and `file:/x` all name /x.
     let rest = rest.strip_prefix("localhost").unwrap_or(rest);
     if !rest.starts_with('/') {
@@ -470,7 +504,12 @@ impl Instance {
     /// `fmi2Instantiate`: `None` after logging why (when a logger was given).
     pub fn new(args: InstantiateArgs<'_>) -> Option<Box<Instance>> {
         let name = args.instance_name.map(|n| n.to_string_lossy().into_owned());
-        let logger = Logger::new(args.logger, args.environment, name.as_deref().unwrap_or("?"), args.logging_on);
+        let logger = Logger::new(
+            args.logger,
+            args.environment,
+            name.as_deref().unwrap_or("?"),
+            args.logging_on,
+        );
         let Some(name) = name else {
             logger.error("fmi2Instantiate: argument `instanceName` is NULL");
             return None;
@@ -524,7 +563,8 @@ impl Instance {
             model: Model::initial(table),
             strings: Vec::new(),
         };
-        inst.logger.event(|| format!("fmi2Instantiate: instance `{}` created (GUID {guid})", inst.name));
+        inst.logger
+            .event(|| format!("fmi2Instantiate: instance `{}` created (GUID {guid})", inst.name));
         Some(Box::new(inst))
     }
 
@@ -549,8 +589,11 @@ impl Instance {
     }
 
     fn fail(&self, call: Call, message: impl fmt::Display) -> Status {
-        self.logger
-            .error(&format!("{}: {message} (state {})", call.name(), self.model.state));
+        self.logger.error(&format!(
+            "{}: {message} (state {})",
+            call.name(),
+            self.model.state
+        ));
         Status::Error
     }
 
@@ -558,7 +601,8 @@ impl Instance {
     fn enter(&self, call: Call) -> Result<(), Status> {
         match state::check(call, self.model.state) {
             Ok(()) => {
-                self.logger.trace(|| format!("{} (state {})", call.name(), self.model.state));
+                self.logger
+                    .trace(|| format!("{} (state {})", call.name(), self.model.state));
                 Ok(())
             }
             Err(msg) => {
@@ -575,7 +619,11 @@ impl Instance {
             .map(|s| s.to_string())
             .or_else(|| payload.downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown panic".to_string());
-        let next = if call == Call::Reset { State::Fatal } else { State::Error };
+        let next = if call == Call::Reset {
+            State::Fatal
+        } else {
+            State::Error
+        };
         self.model.state = next;
         self.logger.log(
             if next == State::Fatal { Status::Fatal } else { Status::Error },
@@ -623,8 +671,11 @@ impl Instance {
             return self.fail(call, format!("startTime = {start} is not finite"));
         }
         if let Some(t) = stop {
-            if !(t >= start) || !t.is_finite() {
-                return self.fail(call, format!("stopTime = {t} must be finite and >= startTime = {start}"));
+            if !t.is_finite() || t < start {
+                return self.fail(
+                    call,
+                    format!("stopTime = {t} must be finite and >= startTime = {start}"),
+                );
             }
         }
         self.model.start_time = start;
@@ -658,7 +709,10 @@ impl Instance {
         m.cycle = 0;
         let phases = m.generator.as_ref().map_or(0, |g| g.plan().phases.len());
         self.logger.event(|| {
-            format!("fmi2ExitInitializationMode: generator ready, plan of {phases} phases, t = {} s", self.model.time)
+            format!(
+                "fmi2ExitInitializationMode: generator ready, plan of {phases} phases, t = {} s",
+                self.model.time
+            )
         });
         Status::Ok
     }
@@ -679,7 +733,10 @@ impl Instance {
     fn generator_error(&self, e: &GeneratorError, source: &str) -> String {
         match e {
             GeneratorError::Param(p) => param_error(self.table, p, &self.model.params),
-            other => format!("parameter `{}` ({source}): {other}", self.table.name_of(Access::Plan)),
+            other => format!(
+                "parameter `{}` ({source}): {other}",
+                self.table.name_of(Access::Plan)
+            ),
         }
     }
 
@@ -709,7 +766,12 @@ impl Instance {
             let path = self.plan_path(value);
             match std::fs::read_to_string(&path) {
                 Ok(t) => (t, format!("file `{}`", path.display())),
-                Err(e) => return Err(format!("parameter `{pname}`: cannot read plan file `{}`: {e}", path.display())),
+                Err(e) => {
+                    return Err(format!(
+                        "parameter `{pname}`: cannot read plan file `{}`: {e}",
+                        path.display()
+                    ))
+                }
             }
         };
         let plan = Plan::from_toml_str(&text).map_err(|e| format!("parameter `{pname}` ({source}): {e}"))?;
@@ -742,7 +804,8 @@ impl Instance {
             return s;
         }
         self.model.state = State::Terminated;
-        self.logger.event(|| format!("fmi2Terminate at t = {} s", self.model.time));
+        self.logger
+            .event(|| format!("fmi2Terminate at t = {} s", self.model.time));
         Status::Ok
     }
 
@@ -752,7 +815,8 @@ impl Instance {
             return s;
         }
         self.model = Model::initial(self.table);
-        self.logger.event(|| "fmi2Reset: back to state Instantiated".to_string());
+        self.logger
+            .event(|| "fmi2Reset: back to state Instantiated".to_string());
         Status::Ok
     }
 
@@ -776,7 +840,12 @@ impl Instance {
             if v.ty != ty {
                 return Err(self.fail(
                     call,
-                    format!("value reference {r} is {} variable `{}`, not {}", v.ty.xml(), v.name, ty.xml()),
+                    format!(
+                        "value reference {r} is {} variable `{}`, not {}",
+                        v.ty.xml(),
+                        v.name,
+                        ty.xml()
+                    ),
                 ));
             }
             wants_output |= v.causality == Causality::Output;
@@ -877,7 +946,13 @@ impl Instance {
 
     /// `fmi2GetInteger`.
     pub fn get_integer(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [i32]>) -> Status {
-        self.get_values(Call::GetInteger, VarType::Integer, vr, values, Self::integer_value)
+        self.get_values(
+            Call::GetInteger,
+            VarType::Integer,
+            vr,
+            values,
+            Self::integer_value,
+        )
     }
 
     /// `fmi2GetBoolean`.
@@ -902,7 +977,8 @@ impl Instance {
             return s;
         }
         self.strings.clear();
-        self.strings.push(CString::new(self.model.plan.replace('\0', "")).unwrap_or_default());
+        self.strings
+            .push(CString::new(self.model.plan.replace('\0', "")).unwrap_or_default());
         for out in values.iter_mut() {
             // `plan` is the only String variable.
             *out = self.strings[0].as_ptr();
@@ -921,11 +997,19 @@ impl Instance {
             if v.ty != ty {
                 return Err(self.fail(
                     call,
-                    format!("value reference {r} is {} variable `{}`, not {}", v.ty.xml(), v.name, ty.xml()),
+                    format!(
+                        "value reference {r} is {} variable `{}`, not {}",
+                        v.ty.xml(),
+                        v.name,
+                        ty.xml()
+                    ),
                 ));
             }
             if v.causality == Causality::Output {
-                return Err(self.fail(call, format!("variable `{}` is an output and cannot be set", v.name)));
+                return Err(self.fail(
+                    call,
+                    format!("variable `{}` is an output and cannot be set", v.name),
+                ));
             }
             if self.model.state == State::StepComplete
                 && v.causality == Causality::Parameter
@@ -1080,7 +1164,12 @@ impl Instance {
             return self.fail(call, format!("{msg}; the old plan keeps running"));
         }
         self.model.plan = text;
-        self.logger.event(|| format!("fmi2SetString: replanned at t = {} s from {source}", self.model.time));
+        self.logger.event(|| {
+            format!(
+                "fmi2SetString: replanned at t = {} s from {source}",
+                self.model.time
+            )
+        });
         Status::Ok
     }
 
@@ -1094,8 +1183,11 @@ impl Instance {
         }
         let m = &self.model;
         let dt = m.params.dt;
-        if !(h > 0.0) || !h.is_finite() {
-            return self.fail(call, format!("communicationStepSize = {h} must be finite and > 0"));
+        if !h.is_finite() || h <= 0.0 {
+            return self.fail(
+                call,
+                format!("communicationStepSize = {h} must be finite and > 0"),
+            );
         }
         if !t.is_finite() || (t - m.time).abs() > TIME_TOLERANCE * dt {
             return self.fail(
@@ -1110,7 +1202,10 @@ impl Instance {
         if let Some((a, v)) = m.inputs.first_non_finite() {
             return self.fail(
                 call,
-                format!("input `{}` = {v} is not finite; the step was not done", self.table.name_of(a)),
+                format!(
+                    "input `{}` = {v} is not finite; the step was not done",
+                    self.table.name_of(a)
+                ),
             );
         }
         let target = ((t + h - m.start_time) / dt + GRID_TOLERANCE).floor();
@@ -1118,7 +1213,9 @@ impl Instance {
         if target.saturating_sub(m.cycle) > MAX_CYCLES_PER_STEP {
             return self.fail(
                 call,
-                format!("communicationStepSize = {h} s would run more than {MAX_CYCLES_PER_STEP} control cycles"),
+                format!(
+                    "communicationStepSize = {h} s would run more than {MAX_CYCLES_PER_STEP} control cycles"
+                ),
             );
         }
         let input = m.inputs.step_input(m.params.contact_sensing);
@@ -1136,7 +1233,8 @@ impl Instance {
                     self.model.cycle += 1;
                     if log_events && o.phase != before {
                         let (phase, time) = (o.phase, o.time);
-                        self.logger.event(|| format!("t = {time} s: phase {before} -> {phase}"));
+                        self.logger
+                            .event(|| format!("t = {time} s: phase {before} -> {phase}"));
                     }
                 }
                 Err(e) => {
@@ -1186,7 +1284,9 @@ impl Instance {
             return s;
         }
         match (kind, out) {
-            (_, StatusOut::Status(Err(e)) | StatusOut::Real(Err(e)) | StatusOut::Integer(Err(e))) => self.fail(call, e),
+            (_, StatusOut::Status(Err(e)) | StatusOut::Real(Err(e)) | StatusOut::Integer(Err(e))) => {
+                self.fail(call, e)
+            }
             (_, StatusOut::Boolean(Err(e)) | StatusOut::String(Err(e))) => self.fail(call, e),
             (fmi2::fmi2StatusKind_fmi2LastSuccessfulTime, StatusOut::Real(Ok(v))) => {
                 *v = self.model.last_successful_time;
@@ -1196,9 +1296,10 @@ impl Instance {
                 *v = fmi2::fmi2Boolean::from(self.model.terminate_requested);
                 Status::Ok
             }
-            (fmi2::fmi2StatusKind_fmi2DoStepStatus | fmi2::fmi2StatusKind_fmi2PendingStatus, _) => {
-                self.fail(call, "no asynchronous fmi2DoStep is pending (this FMU never returns fmi2Pending)")
-            }
+            (fmi2::fmi2StatusKind_fmi2DoStepStatus | fmi2::fmi2StatusKind_fmi2PendingStatus, _) => self.fail(
+                call,
+                "no asynchronous fmi2DoStep is pending (this FMU never returns fmi2Pending)",
+            ),
             (k, _) => self.fail(call, format!("status kind {k} is not provided by this function")),
         }
     }
@@ -1230,7 +1331,12 @@ impl Instance {
                 }
                 existing.model.clone_from(&self.model);
             }
-            None => *slot = Some(Box::new(FmuState { magic: STATE_MAGIC, model: self.model.clone() })),
+            None => {
+                *slot = Some(Box::new(FmuState {
+                    magic: STATE_MAGIC,
+                    model: self.model.clone(),
+                }))
+            }
         }
         Status::Ok
     }
@@ -1275,7 +1381,11 @@ impl Instance {
     }
 
     fn header() -> Header {
-        Header { magic: SERIAL_MAGIC, version: SERIAL_VERSION, guid: model_description::guid_of_built_in().to_string() }
+        Header {
+            magic: SERIAL_MAGIC,
+            version: SERIAL_VERSION,
+            guid: model_description::guid_of_built_in().to_string(),
+        }
     }
 
     /// `fmi2SerializedFMUstateSize`.
@@ -1292,7 +1402,10 @@ impl Instance {
         if let Err(msg) = st.check() {
             return self.fail(call, msg);
         }
-        let r = SerRef { header: Self::header(), model: &st.model };
+        let r = SerRef {
+            header: Self::header(),
+            model: &st.model,
+        };
         match postcard::serialize_with_flavor(&r, postcard::ser_flavors::Size::default()) {
             Ok(n) => {
                 *size = n;
@@ -1318,15 +1431,25 @@ impl Instance {
             return self.fail(call, msg);
         }
         let len = bytes.len();
-        let r = SerRef { header: Self::header(), model: &st.model };
+        let r = SerRef {
+            header: Self::header(),
+            model: &st.model,
+        };
         match postcard::to_slice(&r, bytes) {
             Ok(_) => Status::Ok,
-            Err(e) => self.fail(call, format!("cannot serialize the FMU state into {len} bytes: {e}")),
+            Err(e) => self.fail(
+                call,
+                format!("cannot serialize the FMU state into {len} bytes: {e}"),
+            ),
         }
     }
 
     /// `fmi2DeSerializeFMUstate`: a new snapshot (or overwrite `*slot`).
-    pub fn deserialize_fmu_state(&mut self, bytes: Arg<&[u8]>, slot: Arg<&mut Option<Box<FmuState>>>) -> Status {
+    pub fn deserialize_fmu_state(
+        &mut self,
+        bytes: Arg<&[u8]>,
+        slot: Arg<&mut Option<Box<FmuState>>>,
+    ) -> Status {
         let call = Call::DeSerializeFmuState;
         if let Err(s) = self.enter(call) {
             return s;
@@ -1337,19 +1460,36 @@ impl Instance {
         };
         let de: SerOwned = match postcard::from_bytes(bytes) {
             Ok(d) => d,
-            Err(e) => return self.fail(call, format!("serialized FMU state of {} bytes is not readable: {e}", bytes.len())),
+            Err(e) => {
+                return self.fail(
+                    call,
+                    format!(
+                        "serialized FMU state of {} bytes is not readable: {e}",
+                        bytes.len()
+                    ),
+                )
+            }
         };
         let expected = Self::header();
         if de.header.magic != expected.magic || de.header.version != expected.version {
-            return self.fail(call, "serialized FMU state is not from this FMU (bad magic or format version)");
+            return self.fail(
+                call,
+                "serialized FMU state is not from this FMU (bad magic or format version)",
+            );
         }
         if de.header.guid != expected.guid {
             return self.fail(
                 call,
-                format!("serialized FMU state is from FMU GUID `{}`, this is `{}`", de.header.guid, expected.guid),
+                format!(
+                    "serialized FMU state is from FMU GUID `{}`, this is `{}`",
+                    de.header.guid, expected.guid
+                ),
             );
         }
-        *slot = Some(Box::new(FmuState { magic: STATE_MAGIC, model: de.model }));
+        *slot = Some(Box::new(FmuState {
+            magic: STATE_MAGIC,
+            model: de.model,
+        }));
         Status::Ok
     }
 }

@@ -54,7 +54,12 @@ pub enum Category {
 
 impl Category {
     /// All categories, in declaration order.
-    pub const ALL: [Category; 4] = [Category::StatusError, Category::StatusWarning, Category::Events, Category::All];
+    pub const ALL: [Category; 4] = [
+        Category::StatusError,
+        Category::StatusWarning,
+        Category::Events,
+        Category::All,
+    ];
 
     /// The category name.
     pub const fn name(self) -> &'static str {
@@ -105,7 +110,10 @@ unsafe impl Send for Logger {}
 
 impl std::fmt::Debug for Logger {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Logger").field("name", &self.name).field("enabled", &self.enabled).finish()
+        f.debug_struct("Logger")
+            .field("name", &self.name)
+            .field("enabled", &self.enabled)
+            .finish()
     }
 }
 
@@ -116,8 +124,18 @@ fn to_cstring(s: &str) -> CString {
 
 impl Logger {
     /// A logger calling `callback` (may be `None`: then nothing is logged).
-    pub fn new(callback: fmi2::fmi2CallbackLogger, env: fmi2::fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Logger {
-        Logger { callback, env, name: to_cstring(instance_name), enabled: if logging_on { 0xff } else { 0 } }
+    pub fn new(
+        callback: fmi2::fmi2CallbackLogger,
+        env: fmi2::fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Logger {
+        Logger {
+            callback,
+            env,
+            name: to_cstring(instance_name),
+            enabled: if logging_on { 0xff } else { 0 },
+        }
     }
 
     /// A logger that discards everything.
@@ -164,7 +182,16 @@ impl Logger {
             let fmt: *const c_char = c"%s".as_ptr();
             // SAFETY: the master gave this callback for this purpose; all strings are valid
             // NUL-terminated C strings that outlive the call; "%s" consumes the one vararg.
-            unsafe { cb(self.env, self.name.as_ptr(), status.raw(), category.c_name().as_ptr(), fmt, msg.as_ptr()) };
+            unsafe {
+                cb(
+                    self.env,
+                    self.name.as_ptr(),
+                    status.raw(),
+                    category.c_name().as_ptr(),
+                    fmt,
+                    msg.as_ptr(),
+                )
+            };
         }
     }
 

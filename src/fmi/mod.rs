@@ -9,12 +9,7 @@
 //! * [`variables`]: THE variable table; [`model_description`] generates
 //!   `modelDescription.xml`, `documentation/index.html` and the GUID from it.
 
-pub mod functions;
-pub mod instance;
-pub mod logger;
-pub mod model_description;
-pub mod state;
-pub mod variables;
+#![warn(missing_docs)]
 
 /// The FMI `modelIdentifier` (and the name of the shared library in the FMU).
 pub const MODEL_IDENTIFIER: &str = "MultiContactCoM";
@@ -26,9 +21,15 @@ pub const MODEL_IDENTIFIER: &str = "MultiContactCoM";
 /// inside `catch_unwind`, and returns the C status. NULL or foreign `c` gives `fmi2Error`
 /// (there is no logger to tell); a caught panic is logged and puts the instance into the
 /// `Error` state; nothing ever unwinds into C.
-#[macro_export]
 macro_rules! fmi_boundary {
     ($call:ident, $c:expr, |$inst:ident| $body:expr) => {
         $crate::fmi::functions::guarded($c, $crate::fmi::state::Call::$call, |$inst| $body).raw()
     };
 }
+
+pub mod functions;
+pub mod instance;
+pub mod logger;
+pub mod model_description;
+pub mod state;
+pub mod variables;

@@ -37,7 +37,11 @@ impl Experiment {
         };
         let end = Plan::from_toml_str(DEFAULT_PLAN_TOML).map_or(10.0, |p| p.nominal_duration());
         let stop = ((end / dt).ceil() * dt * 1e9).round() / 1e9;
-        Experiment { start: 0.0, stop, step: dt }
+        Experiment {
+            start: 0.0,
+            stop,
+            step: dt,
+        }
     }
 }
 
@@ -45,14 +49,23 @@ const FNV128_OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
 const FNV128_PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
 
 fn fnv1a_128(bytes: &[u8]) -> u128 {
-    bytes.iter().fold(FNV128_OFFSET, |h, &b| (h ^ u128::from(b)).wrapping_mul(FNV128_PRIME))
+    bytes.iter().fold(FNV128_OFFSET, |h, &b| {
+        (h ^ u128::from(b)).wrapping_mul(FNV128_PRIME)
+    })
 }
 
 /// The canonical text of everything that makes the interface (hashed into the GUID).
 pub fn interface_text(table: &Table) -> String {
     let mut s = format!("fmi2 cs {MODEL_IDENTIFIER}\n");
     for u in UNITS {
-        s.push_str(&format!("unit {} {} {} {} {:016x}\n", u.name, u.kg, u.m, u.s, u.factor.to_bits()));
+        s.push_str(&format!(
+            "unit {} {} {} {} {:016x}\n",
+            u.name,
+            u.kg,
+            u.m,
+            u.s,
+            u.factor.to_bits()
+        ));
     }
     for c in Category::ALL {
         s.push_str(&format!("category {}\n", c.name()));
@@ -75,7 +88,14 @@ pub fn interface_text(table: &Table) -> String {
 pub fn guid(table: &Table) -> String {
     let h = fnv1a_128(interface_text(table).as_bytes());
     let x = format!("{h:032x}");
-    format!("{{{}-{}-{}-{}-{}}}", &x[0..8], &x[8..12], &x[12..16], &x[16..20], &x[20..32])
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &x[0..8],
+        &x[8..12],
+        &x[12..16],
+        &x[16..20],
+        &x[20..32]
+    )
 }
 
 /// GUID of the built-in table (computed once).
@@ -110,7 +130,11 @@ pub fn initial_unknowns(table: &Table) -> Vec<(usize, Vec<usize>)> {
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output && v.initial == Some(Initial::Calculated))
         .map(|(i, v)| {
-            let deps = if v.access == super::variables::Access::ComputeTime { Vec::new() } else { params.clone() };
+            let deps = if v.access == super::variables::Access::ComputeTime {
+                Vec::new()
+            } else {
+                params.clone()
+            };
             (i + 1, deps)
         })
         .collect()
@@ -167,8 +191,15 @@ pub fn model_description_xml_with(table: &Table, exp: &Experiment) -> io::Result
 
     w.write_event(Event::Start(BytesStart::new("UnitDefinitions")))?;
     for u in UNITS {
-        w.write_event(Event::Start(BytesStart::new("Unit").with_attributes([("name", u.name)])))?;
-        let (kg, m, s, f) = (u.kg.to_string(), u.m.to_string(), u.s.to_string(), fmt_real(u.factor));
+        w.write_event(Event::Start(
+            BytesStart::new("Unit").with_attributes([("name", u.name)]),
+        ))?;
+        let (kg, m, s, f) = (
+            u.kg.to_string(),
+            u.m.to_string(),
+            u.s.to_string(),
+            fmt_real(u.factor),
+        );
         let mut base = BytesStart::new("BaseUnit");
         for (k, v) in [("kg", &kg), ("m", &m), ("s", &s)] {
             if v != "0" {
@@ -186,17 +217,20 @@ pub fn model_description_xml_with(table: &Table, exp: &Experiment) -> io::Result
     w.write_event(Event::Start(BytesStart::new("LogCategories")))?;
     for c in Category::ALL {
         w.write_event(Event::Empty(
-            BytesStart::new("Category").with_attributes([("name", c.name()), ("description", c.description())]),
+            BytesStart::new("Category")
+                .with_attributes([("name", c.name()), ("description", c.description())]),
         ))?;
     }
     w.write_event(Event::End(BytesEnd::new("LogCategories")))?;
 
     let (start, stop, step) = (fmt_real(exp.start), fmt_real(exp.stop), fmt_real(exp.step));
-    w.write_event(Event::Empty(BytesStart::new("DefaultExperiment").with_attributes([
-        ("startTime", start.as_str()),
-        ("stopTime", stop.as_str()),
-        ("stepSize", step.as_str()),
-    ])))?;
+    w.write_event(Event::Empty(
+        BytesStart::new("DefaultExperiment").with_attributes([
+            ("startTime", start.as_str()),
+            ("stopTime", stop.as_str()),
+            ("stepSize", step.as_str()),
+        ]),
+    ))?;
 
     w.write_event(Event::Start(BytesStart::new("ModelVariables")))?;
     for (i, v) in table.variables().iter().enumerate() {
@@ -217,15 +251,17 @@ pub fn model_description_xml_with(table: &Table, exp: &Experiment) -> io::Result
     w.write_event(Event::Start(BytesStart::new("InitialUnknowns")))?;
     for (i, deps) in initial_unknowns(table) {
         let (idx, deps) = (i.to_string(), join(&deps));
-        w.write_event(Event::Empty(
-            BytesStart::new("Unknown").with_attributes([("index", idx.as_str()), ("dependencies", deps.as_str())]),
-        ))?;
+        w.write_event(Event::Empty(BytesStart::new("Unknown").with_attributes([
+            ("index", idx.as_str()),
+            ("dependencies", deps.as_str()),
+        ])))?;
     }
     w.write_event(Event::End(BytesEnd::new("InitialUnknowns")))?;
     w.write_event(Event::End(BytesEnd::new("ModelStructure")))?;
 
     w.write_event(Event::End(BytesEnd::new("fmiModelDescription")))?;
-    let mut out = String::from_utf8(w.into_inner()).map_err(|e| io::Error::new(io::ErrorKind::InvalidData, e))?;
+    let mut out =
+        String::from_utf8(w.into_inner()).map_err(|e| io::Error::new(io::ErrorKind::InvalidData, e))?;
     out.push('\n');
     Ok(out)
 }
@@ -257,7 +293,10 @@ fn write_variable(w: &mut Writer<Vec<u8>>, v: &Variable) -> io::Result<()> {
 }
 
 fn html_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// `documentation/index.html`: every variable with unit and description, and how to use
@@ -269,8 +308,14 @@ pub fn documentation_html(table: &Table) -> String {
     h.push_str(&format!("<title>{MODEL_IDENTIFIER} FMU</title>\n"));
     h.push_str("<style>body{font-family:sans-serif;max-width:75em;margin:auto;padding:1em}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 6px;text-align:left;vertical-align:top}code,pre{background:#f4f4f4}</style>\n");
     h.push_str("</head>\n<body>\n");
-    h.push_str(&format!("<h1>{MODEL_IDENTIFIER}: FMI 2.0 Co-Simulation FMU</h1>\n"));
-    h.push_str(&format!("<p>GUID <code>{}</code>, version {}.</p>\n", guid(table), env!("CARGO_PKG_VERSION")));
+    h.push_str(&format!(
+        "<h1>{MODEL_IDENTIFIER}: FMI 2.0 Co-Simulation FMU</h1>\n"
+    ));
+    h.push_str(&format!(
+        "<p>GUID <code>{}</code>, version {}.</p>\n",
+        guid(table),
+        env!("CARGO_PKG_VERSION")
+    ));
     h.push_str(
         "<p>Online multi-contact 3D CoM trajectory generator after Morisawa et al.: from a contact plan \
          (support phases, contact positions, force distribution ratios, CoM height waypoints) and the \
@@ -293,12 +338,18 @@ pub fn documentation_html(table: &Table) -> String {
     h.push_str("</ul>\n<h3>fmpy example</h3>\n<pre>\nfrom fmpy import simulate_fmu\nres = simulate_fmu('MultiContactCoM.fmu', output_interval=0.005,\n                   output=['com.x', 'com.y', 'com.z', 'zmp.x', 'phase'])\nprint(res['time'][-1], res['com.x'][-1])\n</pre>\n");
     h.push_str("<h2>Log categories</h2>\n<ul>\n");
     for c in Category::ALL {
-        h.push_str(&format!("<li><code>{}</code>: {}</li>\n", c.name(), html_escape(c.description())));
+        h.push_str(&format!(
+            "<li><code>{}</code>: {}</li>\n",
+            c.name(),
+            html_escape(c.description())
+        ));
     }
     h.push_str("</ul>\n");
-    for (title, causality) in
-        [("Parameters", Causality::Parameter), ("Inputs", Causality::Input), ("Outputs", Causality::Output)]
-    {
+    for (title, causality) in [
+        ("Parameters", Causality::Parameter),
+        ("Inputs", Causality::Input),
+        ("Outputs", Causality::Output),
+    ] {
         h.push_str(&format!("<h2>{title}</h2>\n<table>\n<tr><th>name</th><th>VR</th><th>type</th><th>variability</th><th>start</th><th>unit</th><th>description</th></tr>\n"));
         for v in table.variables().iter().filter(|v| v.causality == causality) {
             let start = v.start.as_ref().map_or(String::new(), |s| match s {

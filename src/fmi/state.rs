@@ -129,7 +129,14 @@ const FREE_RESET: Mask = Mask::of(&[
     Terminated,
     Error,
 ]);
-const GETTERS: Mask = Mask::of(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+const GETTERS: Mask = Mask::of(&[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
 const SETTERS: Mask = Mask::of(&[Instantiated, InitializationMode, StepComplete]);
 const STATUS: Mask = Mask::of(&[StepComplete, StepInProgress, StepFailed, Terminated]);
 
@@ -281,7 +288,14 @@ mod tests {
     #[test]
     fn masks_follow_the_standard_table() {
         assert!(check(Call::DoStep, StepComplete).is_ok());
-        for s in [Instantiated, InitializationMode, StepFailed, Terminated, Error, Fatal] {
+        for s in [
+            Instantiated,
+            InitializationMode,
+            StepFailed,
+            Terminated,
+            Error,
+            Fatal,
+        ] {
             let e = check(Call::DoStep, s).unwrap_err();
             assert!(e.contains("fmi2DoStep") && e.contains(&s.to_string()), "{e}");
         }
@@ -296,7 +310,9 @@ mod tests {
         for c in Call::ALL {
             assert!(check(*c, Fatal).is_err(), "{}", c.name());
         }
-        assert!(check(Call::SetTime, StepComplete).unwrap_err().contains("Model Exchange"));
+        assert!(check(Call::SetTime, StepComplete)
+            .unwrap_err()
+            .contains("Model Exchange"));
     }
 
     #[test]

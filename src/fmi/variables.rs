@@ -282,15 +282,69 @@ pub struct Unit {
 
 /// Every unit used by the table (written to `UnitDefinitions`).
 pub const UNITS: [Unit; 9] = [
-    Unit { name: "kg", kg: 1, m: 0, s: 0, factor: 1.0 },
-    Unit { name: "m", kg: 0, m: 1, s: 0, factor: 1.0 },
-    Unit { name: "s", kg: 0, m: 0, s: 1, factor: 1.0 },
-    Unit { name: "m/s", kg: 0, m: 1, s: -1, factor: 1.0 },
-    Unit { name: "m/s2", kg: 0, m: 1, s: -2, factor: 1.0 },
-    Unit { name: "N", kg: 1, m: 1, s: -2, factor: 1.0 },
-    Unit { name: "N.m", kg: 1, m: 2, s: -2, factor: 1.0 },
-    Unit { name: "1/s", kg: 0, m: 0, s: -1, factor: 1.0 },
-    Unit { name: "us", kg: 0, m: 0, s: 1, factor: 1e-6 },
+    Unit {
+        name: "kg",
+        kg: 1,
+        m: 0,
+        s: 0,
+        factor: 1.0,
+    },
+    Unit {
+        name: "m",
+        kg: 0,
+        m: 1,
+        s: 0,
+        factor: 1.0,
+    },
+    Unit {
+        name: "s",
+        kg: 0,
+        m: 0,
+        s: 1,
+        factor: 1.0,
+    },
+    Unit {
+        name: "m/s",
+        kg: 0,
+        m: 1,
+        s: -1,
+        factor: 1.0,
+    },
+    Unit {
+        name: "m/s2",
+        kg: 0,
+        m: 1,
+        s: -2,
+        factor: 1.0,
+    },
+    Unit {
+        name: "N",
+        kg: 1,
+        m: 1,
+        s: -2,
+        factor: 1.0,
+    },
+    Unit {
+        name: "N.m",
+        kg: 1,
+        m: 2,
+        s: -2,
+        factor: 1.0,
+    },
+    Unit {
+        name: "1/s",
+        kg: 0,
+        m: 0,
+        s: -1,
+        factor: 1.0,
+    },
+    Unit {
+        name: "us",
+        kg: 0,
+        m: 0,
+        s: 1,
+        factor: 1e-6,
+    },
 ];
 
 /// The table with O(1) value-reference lookup.
@@ -417,7 +471,10 @@ pub fn is_structured_name(name: &str) -> bool {
                 Some(i) => (&part[..i], Some(&part[i..])),
                 None => (part, None),
             };
-            let ident_ok = ident.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+            let ident_ok = ident
+                .chars()
+                .next()
+                .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
                 && ident.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
             let index_ok = index.is_none_or(|s| {
                 s.len() > 2
@@ -477,7 +534,11 @@ impl Builder {
         description: &str,
         access: Access,
     ) {
-        let variability = if tunable { Variability::Tunable } else { Variability::Fixed };
+        let variability = if tunable {
+            Variability::Tunable
+        } else {
+            Variability::Fixed
+        };
         self.push(
             name.to_string(),
             vr,
@@ -505,23 +566,68 @@ impl Builder {
         );
     }
 
-    fn real_output(&mut self, name: String, vr: u32, unit: Option<&'static str>, description: String, access: Access) {
-        self.push(name, vr, VarType::Real, Causality::Output, Variability::Continuous, None, unit, description, access);
+    fn real_output(
+        &mut self,
+        name: String,
+        vr: u32,
+        unit: Option<&'static str>,
+        description: String,
+        access: Access,
+    ) {
+        self.push(
+            name,
+            vr,
+            VarType::Real,
+            Causality::Output,
+            Variability::Continuous,
+            None,
+            unit,
+            description,
+            access,
+        );
     }
 
     fn discrete_output(&mut self, name: String, vr: u32, ty: VarType, description: String, access: Access) {
-        self.push(name, vr, ty, Causality::Output, Variability::Discrete, None, None, description, access);
+        self.push(
+            name,
+            vr,
+            ty,
+            Causality::Output,
+            Variability::Discrete,
+            None,
+            None,
+            description,
+            access,
+        );
     }
 }
 
 /// Build the variable list of this FMU (in ModelVariables order).
 pub fn build_variables() -> Vec<Variable> {
     let d = Params::default();
-    let mut b = Builder { vars: Vec::with_capacity(160) };
+    let mut b = Builder {
+        vars: Vec::with_capacity(160),
+    };
 
     // ---- parameters (VR 1..) -------------------------------------------------------
-    b.real_param("mass", 1, false, d.mass, Some("kg"), "Total robot mass m (fixed).", Access::Mass);
-    b.real_param("gravity", 2, false, d.gravity, Some("m/s2"), "Gravity g (fixed).", Access::Gravity);
+    b.real_param(
+        "mass",
+        1,
+        false,
+        d.mass,
+        Some("kg"),
+        "Total robot mass m (fixed).",
+        Access::Mass,
+    );
+    b.real_param(
+        "gravity",
+        2,
+        false,
+        d.gravity,
+        Some("m/s2"),
+        "Gravity g (fixed).",
+        Access::Gravity,
+    );
     b.real_param(
         "dt",
         3,
@@ -592,9 +698,12 @@ pub fn build_variables() -> Vec<Variable> {
         VarType::Integer,
         Causality::Parameter,
         Variability::Tunable,
-        Some(Start::Integer(i32::try_from(d.contact_debounce).unwrap_or(i32::MAX))),
+        Some(Start::Integer(
+            i32::try_from(d.contact_debounce).unwrap_or(i32::MAX),
+        )),
         None,
-        "Consecutive control cycles above contactThreshold before a contact is accepted (tunable).".to_string(),
+        "Consecutive control cycles above contactThreshold before a contact is accepted (tunable)."
+            .to_string(),
         Access::ContactDebounce,
     );
     b.real_param(
@@ -656,7 +765,10 @@ pub fn build_variables() -> Vec<Variable> {
                 format!("{}.measured.force.{ax}", l.fmi_name()),
                 base + u32::from(a),
                 "N",
-                format!("Measured contact force of the {} (world frame), {ax}.", l.plan_name().replace('_', " ")),
+                format!(
+                    "Measured contact force of the {} (world frame), {ax}.",
+                    l.plan_name().replace('_', " ")
+                ),
                 Access::MeasuredForce(l, a),
             );
         }
@@ -708,17 +820,38 @@ pub fn build_variables() -> Vec<Variable> {
     );
 
     // ---- outputs (VR 200..) --------------------------------------------------------
-    let vec3 = |b: &mut Builder, name: &str, vr: u32, unit: &'static str, what: &str, acc: fn(u8) -> Access| {
-        for a in 0..3u8 {
-            let ax = AXES[usize::from(a)];
-            b.real_output(format!("{name}.{ax}"), vr + u32::from(a), Some(unit), format!("{what}, {ax}."), acc(a));
-        }
-    };
+    let vec3 =
+        |b: &mut Builder, name: &str, vr: u32, unit: &'static str, what: &str, acc: fn(u8) -> Access| {
+            for a in 0..3u8 {
+                let ax = AXES[usize::from(a)];
+                b.real_output(
+                    format!("{name}.{ax}"),
+                    vr + u32::from(a),
+                    Some(unit),
+                    format!("{what}, {ax}."),
+                    acc(a),
+                );
+            }
+        };
     vec3(&mut b, "com", 200, "m", "CoM position", Access::Com);
     vec3(&mut b, "comVel", 203, "m/s", "CoM velocity", Access::ComVel);
     vec3(&mut b, "comAcc", 206, "m/s2", "CoM acceleration", Access::ComAcc);
-    vec3(&mut b, "zmp", 209, "m", "Generated (feasible) ZMP of the short-term trajectory", Access::Zmp);
-    vec3(&mut b, "plannedZmp", 212, "m", "Planned ZMP (representative point of the plan)", Access::PlannedZmp);
+    vec3(
+        &mut b,
+        "zmp",
+        209,
+        "m",
+        "Generated (feasible) ZMP of the short-term trajectory",
+        Access::Zmp,
+    );
+    vec3(
+        &mut b,
+        "plannedZmp",
+        212,
+        "m",
+        "Planned ZMP (representative point of the plan)",
+        Access::PlannedZmp,
+    );
     for a in 0..2u8 {
         let ax = AXES[usize::from(a)];
         b.real_output(
@@ -729,7 +862,13 @@ pub fn build_variables() -> Vec<Variable> {
             Access::Omega(a),
         );
     }
-    b.discrete_output("phase".to_string(), 220, VarType::Integer, "Current phase index (0-based).".to_string(), Access::Phase);
+    b.discrete_output(
+        "phase".to_string(),
+        220,
+        VarType::Integer,
+        "Current phase index (0-based).".to_string(),
+        Access::Phase,
+    );
     b.real_output(
         "phaseTimeLeft".to_string(),
         221,
@@ -741,7 +880,8 @@ pub fn build_variables() -> Vec<Variable> {
         "timingShift".to_string(),
         222,
         Some("s"),
-        "Accumulated timing shift of the plan by the contact-timing adjustment (negative: ahead).".to_string(),
+        "Accumulated timing shift of the plan by the contact-timing adjustment (negative: ahead)."
+            .to_string(),
         Access::TimingShift,
     );
     b.discrete_output(
@@ -800,7 +940,9 @@ pub fn build_variables() -> Vec<Variable> {
             format!("{n}.contactDetected"),
             base + 7,
             VarType::Boolean,
-            format!("Contact of the {limb} detected from the measured wrench (equals inContact without sensing)."),
+            format!(
+                "Contact of the {limb} detected from the measured wrench (equals inContact without sensing)."
+            ),
             Access::ContactDetected(l),
         );
         for a in 0..3u8 {
@@ -844,11 +986,11 @@ mod tests {
     #[test]
     fn table_is_well_formed() {
         let t = Table::from_variables(build_variables()).expect("table");
-        // 17 parameters, 30 inputs, 26 scalar outputs + 4 limbs x 17.
+        // 17 parameters, 30 inputs, 23 scalar outputs + 4 limbs x 17.
         let count = |c| t.variables().iter().filter(|v| v.causality == c).count();
         assert_eq!(count(Causality::Parameter), 17);
         assert_eq!(count(Causality::Input), 30);
-        assert_eq!(count(Causality::Output), 26 + 4 * 17);
+        assert_eq!(count(Causality::Output), 23 + 4 * 17);
         for v in t.variables() {
             assert_eq!(t.by_vr(v.vr).map(|x| &x.name), Some(&v.name));
             assert_eq!(t.by_access(v.access).map(|x| x.vr), Some(v.vr), "{}", v.name);
@@ -858,7 +1000,10 @@ mod tests {
     #[test]
     fn core_field_names_map_to_fmi_names() {
         let t = Table::get();
-        assert_eq!(t.fmi_name_of_core_field("short_term_poles[0]"), "shortTermPoles[1]");
+        assert_eq!(
+            t.fmi_name_of_core_field("short_term_poles[0]"),
+            "shortTermPoles[1]"
+        );
         assert_eq!(t.fmi_name_of_core_field("preview_steps"), "previewTime");
         assert_eq!(t.fmi_name_of_core_field("mass"), "mass");
         assert_eq!(t.fmi_name_of_core_field("unknown"), "unknown");
@@ -882,6 +1027,9 @@ mod tests {
         assert_eq!(Table::from_variables(v), Err(TableError::DuplicateVr(1)));
         let mut v = build_variables();
         v[1].name = v[0].name.clone();
-        assert_eq!(Table::from_variables(v), Err(TableError::DuplicateName("mass".into())));
+        assert_eq!(
+            Table::from_variables(v),
+            Err(TableError::DuplicateName("mass".into()))
+        );
     }
 }

@@ -928,6 +928,18 @@ impl Distributor {
             max_iter: s.max_iter,
             ..DefaultSettings::default()
         };
+        // EXPERIMENT-BEGIN
+        let mut settings = settings;
+        let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
+        if let Some(v) = env("QP_IR") { settings.iterative_refinement_enable = v != 0.0; }
+        if let Some(v) = env("QP_IR_MAX") { settings.iterative_refinement_max_iter = v as u32; }
+        if let Some(v) = env("QP_IR_STOP") { settings.iterative_refinement_stop_ratio = v; }
+        if let Some(v) = env("QP_TOL") { settings.tol_gap_abs = v; settings.tol_gap_rel = v; settings.tol_feas = v; }
+        if let Some(v) = env("QP_KTR") { settings.tol_ktratio = v; }
+        if let Some(v) = env("QP_EQ") { settings.equilibrate_enable = v != 0.0; }
+        if let Some(v) = env("QP_SREG") { settings.static_regularization_constant = v; }
+        if let Some(v) = env("QP_IR_REL") { settings.iterative_refinement_reltol = v; settings.iterative_refinement_abstol = v; }
+        // EXPERIMENT-END
         let solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|_| QpStatus::SetupFailed)?;
         if !solver.is_data_update_allowed() {
             return Err(QpStatus::SetupFailed);

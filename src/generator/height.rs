@@ -32,7 +32,7 @@ pub fn cubic_step(tau: f64) -> [f64; 3] {
     [s, 6.0 * tau * (1.0 - tau), 6.0 - 12.0 * tau]
 }
 
-/// CoM height `[z_G, ż_G, z̈_G]` ([m], [m/s], [m/s²]) at time `t` (see the module
+/// CoM height `[z_G, ż_G, z̈_G]` (\[m\], \[m/s\], \[m/s²\]) at time `t` (see the module
 /// documentation). O(log N) without a hint; [`height_at_hint`] is O(1) amortised.
 pub fn height_at(plan: &Plan, timeline: &Timeline, t: f64) -> [f64; 3] {
     let mut hint = 0;

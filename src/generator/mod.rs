@@ -213,7 +213,7 @@ pub const HEIGHT_BLEND_TIME: f64 = 1.0;
 /// Height above the last (or next) contact at which a limb without a pending landing is parked [m].
 pub const PARK_HEIGHT: f64 = 0.1;
 /// Shortest transfer time left when a swing is re-planned mid-phase [s].
-pub const MIN_TRANSFER_TIME: f64 = 0.1;
+pub const MIN_TRANSFER_TIME: f64 = 0.15;
 const EPS: f64 = 1e-9;
 const NO_PHASE: usize = usize::MAX;
 
@@ -819,11 +819,16 @@ impl Generator {
         let lt = self.lt;
         let p = &self.params;
         let t = self.time();
-        let mut hint = self.hint_now;
-        let s = self.sample(t, &mut hint);
-        self.hint_now = hint;
-        let node = self.long.node(0);
         let j = self.current;
+        // Sample as part of the current phase: at the instant a phase is due to end the
+        // timing adjustment of the next cycle decides whether it does.
+        let mut s = self.timeline.sample_in_phase(&self.plan, j, t - self.origin);
+        let h = self.height.at(t);
+        for k in 0..3 {
+            s.com_z[k] += h[k];
+        }
+        self.hint_now = j;
+        let node = self.long.node(0);
         let mut o = Output {
             time: t,
             cycle: self.cycle,
@@ -859,10 +864,9 @@ impl Generator {
         let d = self.distributor.0.solve(&contacts, &total, &s.alpha);
         o.qp_status = d.status.code();
         o.feasible_zmp = d.zmp;
-        let planned = self.plan.in_contact(j);
         for i in 0..LIMB_COUNT {
             o.limbs[i] = LimbOutput {
-                in_contact: planned[i],
+                in_contact: s.in_contact[i],
                 contact_detected: self.contact.detected[i],
                 position: self.limb_ref[i].position,
                 velocity: self.limb_ref[i].velocity,

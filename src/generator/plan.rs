@@ -23,16 +23,16 @@
 //!                               # [[0.05, 0], [-0.03, 0.04], [-0.03, -0.04]]
 //!
 //! [[phase]]
-//! duration = 0.35               # [s] nominal duration, > 0
+//! duration = 0.35               # [s] required: nominal duration, > 0
 //! min = 0.15                    # [s] optional; shortest duration for the contact-timing
 //! max = 0.55                    # [s] optional; longest one (§III-C). 0 < min <= duration <= max
 //! com_height = 0.8              # [m] optional waypoint: CoM height reached at the END of
 //!                               #     this phase (> 0)
 //! [phase.contacts.left_foot]    # one table per limb in contact during the phase
-//! position = [0.0, 0.1, 0.0]    # [m] contact frame origin p_i in world coordinates
+//! position = [0.0, 0.1, 0.0]    # [m] required: contact frame origin p_i in world coordinates
 //! normal = [0.0, 0.0, 1.0]      # optional, default +z; normalised; must be non-zero with a
 //!                               # positive z (the method needs a vertical reaction force, §V)
-//! ratio = 0.5                   # force distribution ratio α_i (eq. 12) for all three axes,
+//! ratio = 0.5                   # required: force distribution ratio α_i (eq. 12), all axes,
 //!                               # or ratio = [ax, ay, az]; each in [0, 1]
 //! vertices = [[0.1, 0.05], ...] # optional override of the limb's polygon
 //! [phase.contacts.right_foot]
@@ -86,13 +86,13 @@ pub const MAX_VERTICES: usize = 8;
 /// Tolerance on the per-axis sum of force distribution ratios (eq. 13).
 pub const RATIO_SUM_TOLERANCE: f64 = 1e-9;
 
-/// Smallest accepted contact-polygon area [m²] (strictly greater is required).
+/// Smallest accepted contact-polygon area \[m²\] (strictly greater is required).
 pub const MIN_POLYGON_AREA: f64 = 1e-6;
 
-/// Swing height used when the plan does not give `step_height` [m].
+/// Swing height used when the plan does not give `step_height` \[m\].
 pub const DEFAULT_STEP_HEIGHT: f64 = 0.05;
 
-/// Timing margin used when the plan does not give `default_margin` [s] (paper §IV-B: ±0.2 s).
+/// Timing margin used when the plan does not give `default_margin` \[s\] (paper §IV-B: ±0.2 s).
 pub const DEFAULT_MARGIN: f64 = 0.2;
 
 /// Built-in foot polygon (limb frame, counter-clockwise): a 0.24 m × 0.14 m sole.
@@ -104,13 +104,13 @@ pub const DEFAULT_HAND_VERTICES: [[f64; 2]; 3] = [[0.05, 0.0], [-0.03, 0.04], [-
 /// One limb's contact during a phase.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Contact {
-    /// Contact frame origin p_i in world coordinates [m].
+    /// Contact frame origin p_i in world coordinates \[m\].
     pub position: Vector3<f64>,
     /// Unit surface normal in world coordinates.
     pub normal: Vector3<f64>,
     /// R_ci: limb (contact) frame to world; its z column is `normal` (eq. 4).
     pub rotation: Matrix3<f64>,
-    /// Contact-polygon vertices in the limb frame [m] (only the first `n_vertices` are used).
+    /// Contact-polygon vertices in the limb frame \[m\] (only the first `n_vertices` are used).
     pub vertices: [Vector2<f64>; MAX_VERTICES],
     /// Number of valid entries in `vertices` (3..=MAX_VERTICES).
     pub n_vertices: usize,
@@ -178,7 +178,7 @@ pub fn rotation_from_normal(normal: &Vector3<f64>) -> Option<Matrix3<f64>> {
     Some(Matrix3::from_columns(&[x, y, z]))
 }
 
-/// The built-in contact polygon of `limb` (limb frame, counter-clockwise, [m]).
+/// The built-in contact polygon of `limb` (limb frame, counter-clockwise, \[m\]).
 pub fn default_vertices(limb: Limb) -> &'static [[f64; 2]] {
     match limb {
         Limb::LeftFoot | Limb::RightFoot => &DEFAULT_FOOT_VERTICES,
@@ -189,15 +189,15 @@ pub fn default_vertices(limb: Limb) -> &'static [[f64; 2]] {
 /// One support phase of the plan.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Phase {
-    /// Nominal duration [s].
+    /// Nominal duration \[s\].
     pub duration: f64,
-    /// Shortest duration the timing adjustment may shorten it to [s].
+    /// Shortest duration the timing adjustment may shorten it to \[s\].
     pub min_duration: f64,
-    /// Longest duration the timing adjustment may extend it to [s].
+    /// Longest duration the timing adjustment may extend it to \[s\].
     pub max_duration: f64,
     /// Contacts of the limbs in support during this phase (index = `Limb::index`).
     pub contacts: [Option<Contact>; LIMB_COUNT],
-    /// CoM height waypoint reached at the end of this phase [m], if any.
+    /// CoM height waypoint reached at the end of this phase \[m\], if any.
     pub com_height: Option<f64>,
     /// Line of the phase's `[[phase]]` header in the TOML source (0 if built in code).
     pub line: usize,
@@ -208,9 +208,9 @@ pub struct Phase {
 pub struct Plan {
     /// Support phases in order.
     pub phases: Vec<Phase>,
-    /// CoM height at the start of the plan [m].
+    /// CoM height at the start of the plan \[m\].
     pub initial_com_height: f64,
-    /// Swing-limb step height above the straight lift-off/landing line [m].
+    /// Swing-limb step height above the straight lift-off/landing line \[m\].
     pub step_height: f64,
 }
 
@@ -295,7 +295,7 @@ impl Plan {
         c
     }
 
-    /// Total nominal duration of the plan [s].
+    /// Total nominal duration of the plan \[s\].
     pub fn nominal_duration(&self) -> f64 {
         self.phases.iter().map(|p| p.duration).sum()
     }
@@ -574,7 +574,7 @@ fn fmt_limbs(c: &[bool; LIMB_COUNT]) -> String {
     format!("{{{}}}", names.join(", "))
 }
 
-/// Signed area of a polygon (positive when counter-clockwise) [m²].
+/// Signed area of a polygon (positive when counter-clockwise) \[m²\].
 fn signed_area(v: &[Vector2<f64>]) -> f64 {
     let n = v.len();
     let mut a = 0.0;
@@ -934,8 +934,6 @@ fn convert(text: &str, raw: RawPlan) -> Result<(Plan, Lines), PlanError> {
                 return Err(Field::LimbVertices(l).error(ln, msg));
             }
             limb_polygons[l.index()] = poly;
-        } else {
-            lines.limb_vertices[l.index()] = line(limb.span());
         }
     }
 

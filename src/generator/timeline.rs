@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 /// Marker for "no waypoint" in the waypoint caches.
 const NONE: usize = usize::MAX;
 
-/// Phase start times [s]; phase `j` spans `[start(j), start(j+1))`.
+/// Phase start times \[s\]; phase `j` spans `[start(j), start(j+1))`.
 ///
 /// Also caches, per phase, which phases carry the CoM height waypoints around it, so that
 /// [`height`] evaluation is O(1). A timeline must be used with the plan it
@@ -35,7 +35,7 @@ pub struct PlanSample {
     pub position: [Vector3<f64>; LIMB_COUNT],
     /// Limbs in contact in this phase.
     pub in_contact: [bool; LIMB_COUNT],
-    /// CoM height z_G [m], its rate [m/s] and acceleration [m/s²] (cubic waypoints).
+    /// CoM height z_G \[m\], its rate \[m/s\] and acceleration \[m/s²\] (cubic waypoints).
     pub com_z: [f64; 3],
 }
 
@@ -84,7 +84,7 @@ impl Timeline {
         self.start(j.saturating_add(1))
     }
 
-    /// The plan's end time (end of the last phase) [s].
+    /// The plan's end time (end of the last phase) \[s\].
     pub fn plan_end(&self) -> f64 {
         self.start(self.len())
     }
@@ -195,6 +195,25 @@ impl Timeline {
         }
         let j = self.phase_at(t, *hint).min(n - 1);
         *hint = j;
+        self.sample_in_phase(plan, j, t)
+    }
+
+    /// Sample the plan at time `t` as part of phase `j` (clamped to the phase), e.g. at the
+    /// instant a phase ends, while the contact-timing adjustment has not yet decided whether
+    /// it ends. Never allocates.
+    pub fn sample_in_phase(&self, plan: &Plan, j: usize, t: f64) -> PlanSample {
+        let n = self.len().min(plan.phases.len());
+        let mut s = PlanSample {
+            phase: 0,
+            alpha: [Vector3::zeros(); LIMB_COUNT],
+            position: [Vector3::zeros(); LIMB_COUNT],
+            in_contact: [false; LIMB_COUNT],
+            com_z: [plan.initial_com_height, 0.0, 0.0],
+        };
+        if n == 0 {
+            return s;
+        }
+        let j = j.min(n - 1);
         s.phase = j;
         s.alpha = ratio::ratio_at(plan, self, j, t);
         for l in Limb::ALL {

@@ -1,0 +1,782 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{a6652526-6af3-edea-1734-f07b5c1b33fd}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="MultiContactCoM" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="us">
+      <BaseUnit s="1" factor="1e-6"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors (always passed to the logger)."/>
+    <Category name="logStatusWarning" description="Warnings."/>
+    <Category name="logEvents" description="Initialization, phase changes, replanning, resets."/>
+    <Category name="logAll" description="Everything, including a trace of the calls that change the instance."/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="28.85" stepSize="0.005"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="mass" valueReference="1" description="Total robot mass m (fixed)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="65.0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="gravity" valueReference="2" description="Gravity g (fixed)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="9.8"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="dt" valueReference="3" description="Control period DeltaT of the internal control cycles (fixed); cycles run on the grid startTime + k*dt." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="previewTime" valueReference="4" description="Preview time T_p = F*dt of the long-term window (fixed); must be an integer multiple (&gt;= 2) of dt." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="1.6"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="shortTermPoles[1]" valueReference="5" description="Closed-loop eigenvalue 1 of the short-term tracking (eq. 26), inside the unit circle (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.015"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="shortTermPoles[2]" valueReference="6" description="Closed-loop eigenvalue 2 of the short-term tracking (eq. 26), inside the unit circle (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.985"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="shortTermPoles[3]" valueReference="7" description="Closed-loop eigenvalue 3 of the short-term tracking (eq. 26), inside the unit circle (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.985"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="angularMomentumRate.x" valueReference="8" description="Constant angular-momentum-rate term sigma_x of eq. 15 (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="angularMomentumRate.y" valueReference="9" description="Constant angular-momentum-rate term sigma_y of eq. 15 (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="minPendulumHeight" valueReference="10" description="Smallest accepted virtual pendulum height (fixed)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="contactThreshold" valueReference="11" description="Normal force above which a limb counts as in contact (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N" start="7.9625"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="contactDebounce" valueReference="12" description="Consecutive control cycles above contactThreshold before a contact is accepted (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Integer start="2"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="timingMargin" valueReference="13" description="Largest shortening or extension of a phase by the contact-timing adjustment (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="landingSpeed" valueReference="14" description="Speed of the swing limb along the surface normal during the acceptable landing time (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m/s" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="friction" valueReference="15" description="Friction coefficient mu of the friction pyramids (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.7"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="contactSensing" valueReference="16" description="true: detect contacts from the measured wrench inputs; false: ignore them and assume every contact happens as planned (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="plan" valueReference="17" description="Contact plan: a path to a plan TOML file or the TOML text itself (text when it contains a newline or &apos;=&apos;); empty = resources/default_plan.toml. Setting it between steps replans online; on error the old plan keeps running (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="leftFoot.measured.force.x" valueReference="100" description="Measured contact force of the left foot (world frame), x." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="leftFoot.measured.force.y" valueReference="101" description="Measured contact force of the left foot (world frame), y." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="leftFoot.measured.force.z" valueReference="102" description="Measured contact force of the left foot (world frame), z." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="leftFoot.measured.moment.x" valueReference="103" description="Measured contact moment of the left foot about its contact position (world frame), x." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="leftFoot.measured.moment.y" valueReference="104" description="Measured contact moment of the left foot about its contact position (world frame), y." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="leftFoot.measured.moment.z" valueReference="105" description="Measured contact moment of the left foot about its contact position (world frame), z." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="rightFoot.measured.force.x" valueReference="106" description="Measured contact force of the right foot (world frame), x." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="rightFoot.measured.force.y" valueReference="107" description="Measured contact force of the right foot (world frame), y." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="rightFoot.measured.force.z" valueReference="108" description="Measured contact force of the right foot (world frame), z." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="rightFoot.measured.moment.x" valueReference="109" description="Measured contact moment of the right foot about its contact position (world frame), x." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="rightFoot.measured.moment.y" valueReference="110" description="Measured contact moment of the right foot about its contact position (world frame), y." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="rightFoot.measured.moment.z" valueReference="111" description="Measured contact moment of the right foot about its contact position (world frame), z." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="leftHand.measured.force.x" valueReference="112" description="Measured contact force of the left hand (world frame), x." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="leftHand.measured.force.y" valueReference="113" description="Measured contact force of the left hand (world frame), y." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="leftHand.measured.force.z" valueReference="114" description="Measured contact force of the left hand (world frame), z." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="leftHand.measured.moment.x" valueReference="115" description="Measured contact moment of the left hand about its contact position (world frame), x." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="leftHand.measured.moment.y" valueReference="116" description="Measured contact moment of the left hand about its contact position (world frame), y." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="leftHand.measured.moment.z" valueReference="117" description="Measured contact moment of the left hand about its contact position (world frame), z." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="rightHand.measured.force.x" valueReference="118" description="Measured contact force of the right hand (world frame), x." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="rightHand.measured.force.y" valueReference="119" description="Measured contact force of the right hand (world frame), y." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="rightHand.measured.force.z" valueReference="120" description="Measured contact force of the right hand (world frame), z." causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="rightHand.measured.moment.x" valueReference="121" description="Measured contact moment of the right hand about its contact position (world frame), x." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="rightHand.measured.moment.y" valueReference="122" description="Measured contact moment of the right hand about its contact position (world frame), y." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="rightHand.measured.moment.z" valueReference="123" description="Measured contact moment of the right hand about its contact position (world frame), z." causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="modification.nextLandingOffset.x" valueReference="124" description="Offset added to the position of the next landing, x (absolute offset from the loaded plan)." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="modification.nextLandingOffset.y" valueReference="125" description="Offset added to the position of the next landing, y (absolute offset from the loaded plan)." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="modification.nextLandingOffset.z" valueReference="126" description="Offset added to the position of the next landing, z (absolute offset from the loaded plan)." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="modification.currentDurationChange" valueReference="127" description="Change of the current phase&apos;s duration (clamped to its min/max)." causality="input" variability="continuous">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="modification.nextDurationChange" valueReference="128" description="Change of the next phase&apos;s duration (clamped to its min/max)." causality="input" variability="continuous">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="modification.comHeightOffset" valueReference="129" description="Offset added to every CoM height waypoint from now on." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="com.x" valueReference="200" description="CoM position, x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="com.y" valueReference="201" description="CoM position, y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="com.z" valueReference="202" description="CoM position, z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="comVel.x" valueReference="203" description="CoM velocity, x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="comVel.y" valueReference="204" description="CoM velocity, y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="comVel.z" valueReference="205" description="CoM velocity, z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="comAcc.x" valueReference="206" description="CoM acceleration, x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="comAcc.y" valueReference="207" description="CoM acceleration, y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="comAcc.z" valueReference="208" description="CoM acceleration, z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="zmp.x" valueReference="209" description="Generated (feasible) ZMP of the short-term trajectory, x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="zmp.y" valueReference="210" description="Generated (feasible) ZMP of the short-term trajectory, y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="zmp.z" valueReference="211" description="Generated (feasible) ZMP of the short-term trajectory, z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="plannedZmp.x" valueReference="212" description="Planned ZMP (representative point of the plan), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="plannedZmp.y" valueReference="213" description="Planned ZMP (representative point of the plan), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="plannedZmp.z" valueReference="214" description="Planned ZMP (representative point of the plan), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="omega.x" valueReference="215" description="Natural frequency omega of the virtual pendulum (eq. 18), x axis." causality="output" variability="continuous" initial="calculated">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="omega.y" valueReference="216" description="Natural frequency omega of the virtual pendulum (eq. 18), y axis." causality="output" variability="continuous" initial="calculated">
+      <Real unit="1/s"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="phase" valueReference="220" description="Current phase index (0-based)." causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="phaseTimeLeft" valueReference="221" description="Time left in the current phase (nominal end after adjustments)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="timingShift" valueReference="222" description="Accumulated timing shift of the plan by the contact-timing adjustment (negative: ahead)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="missedContacts" valueReference="223" description="Phases that ended at their maximum duration without the expected contact." causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="qpStatus" valueReference="224" description="Feasible-ZMP force distribution this cycle: 0 = not needed, 1 = solved, &gt;= 2 = failure (previous solution kept)." causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="computeTime" valueReference="225" description="Wall-clock time spent in the control cycles of the last fmi2DoStep. The only non-deterministic output: excluded from reproducibility guarantees." causality="output" variability="continuous" initial="calculated">
+      <Real unit="us"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="leftFoot.position.x" valueReference="300" description="Reference position of the left foot (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="leftFoot.position.y" valueReference="301" description="Reference position of the left foot (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="leftFoot.position.z" valueReference="302" description="Reference position of the left foot (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="leftFoot.velocity.x" valueReference="303" description="Reference velocity of the left foot, x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="leftFoot.velocity.y" valueReference="304" description="Reference velocity of the left foot, y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="leftFoot.velocity.z" valueReference="305" description="Reference velocity of the left foot, z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="leftFoot.inContact" valueReference="306" description="The left foot is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="leftFoot.contactDetected" valueReference="307" description="Contact of the left foot detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="leftFoot.ratio.x" valueReference="308" description="Force distribution ratio alpha of the left foot (eq. 12), x." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="leftFoot.ratio.y" valueReference="309" description="Force distribution ratio alpha of the left foot (eq. 12), y." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="leftFoot.ratio.z" valueReference="310" description="Force distribution ratio alpha of the left foot (eq. 12), z." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="leftFoot.force.x" valueReference="311" description="Reference force of the left foot (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="leftFoot.force.y" valueReference="312" description="Reference force of the left foot (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="leftFoot.force.z" valueReference="313" description="Reference force of the left foot (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="leftFoot.moment.x" valueReference="314" description="Reference moment of the left foot about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="leftFoot.moment.y" valueReference="315" description="Reference moment of the left foot about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="leftFoot.moment.z" valueReference="316" description="Reference moment of the left foot about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="rightFoot.position.x" valueReference="350" description="Reference position of the right foot (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="rightFoot.position.y" valueReference="351" description="Reference position of the right foot (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="rightFoot.position.z" valueReference="352" description="Reference position of the right foot (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="rightFoot.velocity.x" valueReference="353" description="Reference velocity of the right foot, x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="rightFoot.velocity.y" valueReference="354" description="Reference velocity of the right foot, y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="rightFoot.velocity.z" valueReference="355" description="Reference velocity of the right foot, z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 94 -->
+    <ScalarVariable name="rightFoot.inContact" valueReference="356" description="The right foot is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 95 -->
+    <ScalarVariable name="rightFoot.contactDetected" valueReference="357" description="Contact of the right foot detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 96 -->
+    <ScalarVariable name="rightFoot.ratio.x" valueReference="358" description="Force distribution ratio alpha of the right foot (eq. 12), x." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 97 -->
+    <ScalarVariable name="rightFoot.ratio.y" valueReference="359" description="Force distribution ratio alpha of the right foot (eq. 12), y." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 98 -->
+    <ScalarVariable name="rightFoot.ratio.z" valueReference="360" description="Force distribution ratio alpha of the right foot (eq. 12), z." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 99 -->
+    <ScalarVariable name="rightFoot.force.x" valueReference="361" description="Reference force of the right foot (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 100 -->
+    <ScalarVariable name="rightFoot.force.y" valueReference="362" description="Reference force of the right foot (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="rightFoot.force.z" valueReference="363" description="Reference force of the right foot (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 102 -->
+    <ScalarVariable name="rightFoot.moment.x" valueReference="364" description="Reference moment of the right foot about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="rightFoot.moment.y" valueReference="365" description="Reference moment of the right foot about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="rightFoot.moment.z" valueReference="366" description="Reference moment of the right foot about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="leftHand.position.x" valueReference="400" description="Reference position of the left hand (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="leftHand.position.y" valueReference="401" description="Reference position of the left hand (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="leftHand.position.z" valueReference="402" description="Reference position of the left hand (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="leftHand.velocity.x" valueReference="403" description="Reference velocity of the left hand, x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="leftHand.velocity.y" valueReference="404" description="Reference velocity of the left hand, y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="leftHand.velocity.z" valueReference="405" description="Reference velocity of the left hand, z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="leftHand.inContact" valueReference="406" description="The left hand is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="leftHand.contactDetected" valueReference="407" description="Contact of the left hand detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="leftHand.ratio.x" valueReference="408" description="Force distribution ratio alpha of the left hand (eq. 12), x." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 114 -->
+    <ScalarVariable name="leftHand.ratio.y" valueReference="409" description="Force distribution ratio alpha of the left hand (eq. 12), y." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 115 -->
+    <ScalarVariable name="leftHand.ratio.z" valueReference="410" description="Force distribution ratio alpha of the left hand (eq. 12), z." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 116 -->
+    <ScalarVariable name="leftHand.force.x" valueReference="411" description="Reference force of the left hand (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 117 -->
+    <ScalarVariable name="leftHand.force.y" valueReference="412" description="Reference force of the left hand (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 118 -->
+    <ScalarVariable name="leftHand.force.z" valueReference="413" description="Reference force of the left hand (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="leftHand.moment.x" valueReference="414" description="Reference moment of the left hand about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="leftHand.moment.y" valueReference="415" description="Reference moment of the left hand about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="leftHand.moment.z" valueReference="416" description="Reference moment of the left hand about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="rightHand.position.x" valueReference="450" description="Reference position of the right hand (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="rightHand.position.y" valueReference="451" description="Reference position of the right hand (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="rightHand.position.z" valueReference="452" description="Reference position of the right hand (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="rightHand.velocity.x" valueReference="453" description="Reference velocity of the right hand, x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="rightHand.velocity.y" valueReference="454" description="Reference velocity of the right hand, y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="rightHand.velocity.z" valueReference="455" description="Reference velocity of the right hand, z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="rightHand.inContact" valueReference="456" description="The right hand is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="rightHand.contactDetected" valueReference="457" description="Contact of the right hand detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="rightHand.ratio.x" valueReference="458" description="Force distribution ratio alpha of the right hand (eq. 12), x." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="rightHand.ratio.y" valueReference="459" description="Force distribution ratio alpha of the right hand (eq. 12), y." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="rightHand.ratio.z" valueReference="460" description="Force distribution ratio alpha of the right hand (eq. 12), z." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="rightHand.force.x" valueReference="461" description="Reference force of the right hand (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="rightHand.force.y" valueReference="462" description="Reference force of the right hand (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="rightHand.force.z" valueReference="463" description="Reference force of the right hand (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable name="rightHand.moment.x" valueReference="464" description="Reference moment of the right hand about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable name="rightHand.moment.y" valueReference="465" description="Reference moment of the right hand about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable name="rightHand.moment.z" valueReference="466" description="Reference moment of the right hand about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="48" dependencies=""/>
+      <Unknown index="49" dependencies=""/>
+      <Unknown index="50" dependencies=""/>
+      <Unknown index="51" dependencies=""/>
+      <Unknown index="52" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
+      <Unknown index="66" dependencies=""/>
+      <Unknown index="67" dependencies=""/>
+      <Unknown index="68" dependencies=""/>
+      <Unknown index="69" dependencies=""/>
+      <Unknown index="70" dependencies=""/>
+      <Unknown index="71" dependencies=""/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies=""/>
+      <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies=""/>
+      <Unknown index="78" dependencies=""/>
+      <Unknown index="79" dependencies=""/>
+      <Unknown index="80" dependencies=""/>
+      <Unknown index="81" dependencies=""/>
+      <Unknown index="82" dependencies=""/>
+      <Unknown index="83" dependencies=""/>
+      <Unknown index="84" dependencies=""/>
+      <Unknown index="85" dependencies=""/>
+      <Unknown index="86" dependencies=""/>
+      <Unknown index="87" dependencies=""/>
+      <Unknown index="88" dependencies=""/>
+      <Unknown index="89" dependencies=""/>
+      <Unknown index="90" dependencies=""/>
+      <Unknown index="91" dependencies=""/>
+      <Unknown index="92" dependencies=""/>
+      <Unknown index="93" dependencies=""/>
+      <Unknown index="94" dependencies=""/>
+      <Unknown index="95" dependencies=""/>
+      <Unknown index="96" dependencies=""/>
+      <Unknown index="97" dependencies=""/>
+      <Unknown index="98" dependencies=""/>
+      <Unknown index="99" dependencies=""/>
+      <Unknown index="100" dependencies=""/>
+      <Unknown index="101" dependencies=""/>
+      <Unknown index="102" dependencies=""/>
+      <Unknown index="103" dependencies=""/>
+      <Unknown index="104" dependencies=""/>
+      <Unknown index="105" dependencies=""/>
+      <Unknown index="106" dependencies=""/>
+      <Unknown index="107" dependencies=""/>
+      <Unknown index="108" dependencies=""/>
+      <Unknown index="109" dependencies=""/>
+      <Unknown index="110" dependencies=""/>
+      <Unknown index="111" dependencies=""/>
+      <Unknown index="112" dependencies=""/>
+      <Unknown index="113" dependencies=""/>
+      <Unknown index="114" dependencies=""/>
+      <Unknown index="115" dependencies=""/>
+      <Unknown index="116" dependencies=""/>
+      <Unknown index="117" dependencies=""/>
+      <Unknown index="118" dependencies=""/>
+      <Unknown index="119" dependencies=""/>
+      <Unknown index="120" dependencies=""/>
+      <Unknown index="121" dependencies=""/>
+      <Unknown index="122" dependencies=""/>
+      <Unknown index="123" dependencies=""/>
+      <Unknown index="124" dependencies=""/>
+      <Unknown index="125" dependencies=""/>
+      <Unknown index="126" dependencies=""/>
+      <Unknown index="127" dependencies=""/>
+      <Unknown index="128" dependencies=""/>
+      <Unknown index="129" dependencies=""/>
+      <Unknown index="130" dependencies=""/>
+      <Unknown index="131" dependencies=""/>
+      <Unknown index="132" dependencies=""/>
+      <Unknown index="133" dependencies=""/>
+      <Unknown index="134" dependencies=""/>
+      <Unknown index="135" dependencies=""/>
+      <Unknown index="136" dependencies=""/>
+      <Unknown index="137" dependencies=""/>
+      <Unknown index="138" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="66" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="70" dependencies=""/>
+      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="112" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="116" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="117" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="118" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="119" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="121" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="122" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="123" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="124" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="125" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="126" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="127" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="128" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="129" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="130" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="131" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="132" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="133" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="134" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="135" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="136" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="137" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="138" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
