@@ -667,3 +667,100 @@ fn report_qp_timing() {
         println!("  cheap check (2 limbs): {:.3} µs per call", (thread_time() - t) * 1e6 / 100_000.0);
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Randomised sweep: realisable wrenches are reproduced, every result satisfies eq. 6-9.
+
+/// Small deterministic generator (no external crate): uniform in [0, 1).
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+#[test]
+fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
+    let q = quadruped();
+    let tilt = (Rotation3::from_axis_angle(&Vector3::y_axis(), -0.4) * Rotation3::from_axis_angle(&Vector3::z_axis(), 0.3))
+        .into_inner();
+    let slope_hand = contact(Vector3::new(0.5, 0.25, 0.5), tilt, &HAND);
+    let yawed = contact(Vector3::new(0.2, -0.15, 0.03), Rotation3::from_axis_angle(&Vector3::z_axis(), -0.4).into_inner(), &SOLE);
+    let configs: [[Option<&Contact>; LIMB_COUNT]; 4] = [
+        [Some(&q[0]), None, None, None],
+        [Some(&q[0]), Some(&yawed), None, None],
+        [Some(&q[0]), Some(&q[1]), Some(&q[2]), Some(&q[3])],
+        [Some(&q[0]), Some(&yawed), Some(&slope_hand), Some(&q[3])],
+    ];
+    let mut rng = Lcg(12345);
+    let mut d = distributor();
+    let (mut solved, mut cheap) = (0, 0);
+    let mut worst = (0.0f64, 0.0f64);
+    for case in 0..240 {
+        let contacts = configs[case % configs.len()];
+        let mut alpha = [Vector3::zeros(); LIMB_COUNT];
+        let mut sum = 0.0;
+        for i in 0..LIMB_COUNT {
+            if contacts[i].is_some() {
+                alpha[i] = ratio(rng.range(0.05, 1.0));
+                sum += alpha[i].x;
+            }
+        }
+        for a in &mut alpha {
+            *a /= sum;
+        }
+        let realisable = case % 2 == 0;
+        let desired = if realisable {
+            // A random non-negative combination of the pyramid edges (eq. 6-7): realisable.
+            let mut w = Wrench::default();
+            for c in contacts.iter().flatten() {
+                let scale = rng.range(0.0, 400.0);
+                for j in 0..c.n_vertices {
+                    let v = c.vertices[j];
+                    let p = c.position + c.rotation * Vector3::new(v.x, v.y, 0.0);
+                    let t = Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 0.0);
+                    let t = t * (MU * rng.next() / (t.x.abs() + t.y.abs()).max(1e-9));
+                    let f = c.rotation * (Vector3::new(t.x, t.y, 1.0) * scale * rng.next());
+                    w.force += f;
+                    w.moment += p.cross(&f);
+                }
+            }
+            w
+        } else {
+            let f = Vector3::new(rng.range(-0.9, 0.9), rng.range(-0.9, 0.9), 1.0) * MASS * G * rng.range(0.5, 1.5);
+            let zmp = Vector3::new(rng.range(-0.4, 0.9), rng.range(-0.4, 0.4), 0.0);
+            Wrench { force: f, moment: zmp.cross(&f) + Vector3::new(0.0, 0.0, rng.range(-5.0, 5.0)) }
+        };
+        let r = d.solve(&contacts, &desired, &alpha);
+        let scale = desired.force.norm();
+        match r.status {
+            QpStatus::NotNeeded => {
+                cheap += 1;
+                assert_close(&r.total.force, &desired.force, 1e-9 * scale, "cheap path force");
+                assert_close(&r.total.moment, &desired.moment, 1e-9 * scale, "cheap path moment");
+            }
+            QpStatus::Solved => {
+                solved += 1;
+                check_vertex_forces(&d, &r, &contacts, MU, scale);
+            }
+            s => panic!("case {case}: {s}"),
+        }
+        let again = recompute_total(&r, &contacts);
+        assert_close(&again.force, &r.total.force, 1e-9 * scale, "recomputed force");
+        assert_close(&again.moment, &r.total.moment, 1e-9 * scale, "recomputed moment");
+        if realisable && scale > 1.0 {
+            let ef = (r.total.force - desired.force).norm() / scale;
+            let en = (r.total.moment - desired.moment).norm() / scale;
+            worst = (worst.0.max(ef), worst.1.max(en));
+            assert!(ef <= 1e-6, "case {case}: realisable force not reproduced, relative error {ef:e}");
+            assert!(en <= 1e-4, "case {case}: realisable moment not reproduced, error {en:e} m");
+        }
+    }
+    println!("sweep: {solved} QPs, {cheap} cheap; worst realisable errors: force {:.1e} (relative), moment {:.1e} m", worst.0, worst.1);
+    assert!(solved > 60 && cheap > 0, "sweep must exercise both paths ({solved} QPs, {cheap} cheap)");
+}

@@ -271,7 +271,7 @@ fn fig6_boundary_zmp_gives_generated_zmp_below_1cm_at_0s() {
                 omega,
                 e,
             };
-            assert!(st.step(&r, dt, [0.015, 0.985, 0.985]));
+            st.step(&r, dt, [0.015, 0.985, 0.985]);
             assert!(
                 st.state[2].abs() < 0.01,
                 "a={a} sign={sign}: generated ZMP {}",

@@ -82,14 +82,6 @@ pub enum StepError {
         /// The value.
         value: f64,
     },
-    /// The pole-placement gain could not be computed (ω not positive).
-    #[error("short-term gain not computable for ω = {omega} (axis {axis})")]
-    Gain {
-        /// `x` or `y`.
-        axis: &'static str,
-        /// ω at the current node.
-        omega: f64,
-    },
 }
 
 /// Online modification of the plan requested through the per-cycle input. Values are
@@ -511,15 +503,7 @@ impl Generator {
     /// Advance one control cycle ΔT. On error nothing changes.
     pub fn step(&mut self, input: &StepInput) -> Result<&Output, StepError> {
         self.validate_input(input)?;
-        // Everything below is infallible except the gain, which is checked before any change.
-        let lt_gain_ok = self.short.iter().zip(0..2).all(|(s, a)| {
-            let mut probe = s.clone();
-            let r = Reference { x0: [0.0; 2], u: [0.0; 2], omega: self.lt.omega0[a], e: self.lt.e0[a] };
-            probe.step(&r, self.params.dt, self.params.short_term_poles)
-        });
-        if !lt_gain_ok {
-            return Err(StepError::Gain { axis: "x", omega: self.lt.omega0[0] });
-        }
+        // Everything below is infallible: the input was the only thing that could be wrong.
         let mut changed = self.apply_modification(&input.modification);
         self.detect_contacts(input);
         changed |= self.adjust_timing(input.contact_sensing);

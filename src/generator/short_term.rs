@@ -73,24 +73,21 @@ impl ShortTermAxis {
         self.k
     }
 
-    /// Advance one control cycle towards the long-term reference. Recomputes A and F only
-    /// when ω changed. Returns `false` (state untouched) if the gain cannot be computed.
-    pub fn step(&mut self, r: &Reference, dt: f64, poles: [f64; 3]) -> bool {
+    /// Advance one control cycle towards the long-term reference. A and F are recomputed
+    /// only when ω changed. The generator guarantees 0 < ω·ΔT ≤ 1, for which the system is
+    /// controllable and the gain always exists; should it not, the previous A and F are kept.
+    pub fn step(&mut self, r: &Reference, dt: f64, poles: [f64; 3]) {
         if r.omega.to_bits() != self.omega.to_bits() {
             let a = extended_a(r.omega, r.e);
-            match gain(&a, dt, poles) {
-                Some(k) => {
-                    self.a = a;
-                    self.k = k;
-                    self.omega = r.omega;
-                }
-                None => return false,
+            if let Some(k) = gain(&a, dt, poles) {
+                self.a = a;
+                self.k = k;
+                self.omega = r.omega;
             }
         }
         let lg = Vector3::new(r.x0[0], r.x0[1], r.u[0]);
         let udot = (r.u[1] - r.u[0]) / dt - (self.k * (self.state - lg))[0];
         self.state = self.a * self.state + Vector3::new(0.0, 0.0, dt * udot);
-        true
     }
 
     /// Force the gain to be recomputed on the next step (after a change of poles).
