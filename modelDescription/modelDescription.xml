@@ -34,7 +34,7 @@
     <Category name="logStatusError" description="Errors (always passed to the logger)."/>
     <Category name="logStatusWarning" description="Warnings."/>
     <Category name="logEvents" description="Initialization, phase changes, replanning, resets."/>
-    <Category name="logAll" description="Everything, including a trace of the calls that change the instance."/>
+    <Category name="logAll" description="Everything, including a trace of every FMI call."/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="28.85" stepSize="0.005"/>
   <ModelVariables>

@@ -2,7 +2,8 @@
 //! cheap check, QP with clarabel, solver reuse, failure path, allocations.
 
 use multicontact_com::generator::distribution::{
-    zmp_on_plane, DistributionError, DistributionResult, DistributionSettings, Distributor, InputField, QpStatus,
+    zmp_on_plane, DistributionError, DistributionResult, DistributionSettings, Distributor, InputField,
+    QpStatus,
 };
 use multicontact_com::generator::limb::LIMB_COUNT;
 use multicontact_com::generator::plan::{Contact, MAX_VERTICES};
@@ -89,11 +90,18 @@ fn ratio(a: f64) -> Vector3<f64> {
 /// Vertical force m g with its ZMP at `zmp` (moment about the world origin).
 fn vertical_wrench(zmp: Vector3<f64>) -> Wrench {
     let f = Vector3::new(0.0, 0.0, MASS * G);
-    Wrench { force: f, moment: zmp.cross(&f) }
+    Wrench {
+        force: f,
+        moment: zmp.cross(&f),
+    }
 }
 
 fn distributor() -> Distributor {
-    Distributor::new(DistributionSettings { friction: MU, ..Default::default() }).unwrap()
+    Distributor::new(DistributionSettings {
+        friction: MU,
+        ..Default::default()
+    })
+    .unwrap()
 }
 
 /// Σ [f_i; p_i × f_i + n_i] recomputed from the per-limb output (eq. 9).
@@ -108,7 +116,11 @@ fn recompute_total(r: &DistributionResult, contacts: &[Option<&Contact>; LIMB_CO
 }
 
 fn assert_close(a: &Vector3<f64>, b: &Vector3<f64>, tol: f64, what: &str) {
-    assert!((a - b).norm() <= tol, "{what}: {a:?} vs {b:?} (|Δ| = {:e} > {tol:e})", (a - b).norm());
+    assert!(
+        (a - b).norm() <= tol,
+        "{what}: {a:?} vs {b:?} (|Δ| = {:e} > {tol:e})",
+        (a - b).norm()
+    );
 }
 
 /// Every vertex force of the last QP is inside its friction pyramid (limb frame) and the
@@ -127,7 +139,11 @@ fn check_vertex_forces(
         let vf = d.vertex_forces(i);
         let Some(c) = c else {
             assert!(vf.is_empty());
-            assert_eq!(r.limbs[i], Wrench::default(), "limb {i} not in contact must carry nothing");
+            assert_eq!(
+                r.limbs[i],
+                Wrench::default(),
+                "limb {i} not in contact must carry nothing"
+            );
             continue;
         };
         assert_eq!(vf.len(), c.n_vertices);
@@ -136,17 +152,40 @@ fn check_vertex_forces(
         for (j, fw) in vf.iter().enumerate() {
             let fl = c.rotation.transpose() * fw;
             assert!(fl.z >= -1e-9, "limb {i} vertex {j}: normal force {}", fl.z);
-            assert!(fl.x.abs() <= mu * fl.z + tol, "limb {i} vertex {j}: |f_t1| {} > μ f_n {}", fl.x, mu * fl.z);
-            assert!(fl.y.abs() <= mu * fl.z + tol, "limb {i} vertex {j}: |f_t2| {} > μ f_n {}", fl.y, mu * fl.z);
+            assert!(
+                fl.x.abs() <= mu * fl.z + tol,
+                "limb {i} vertex {j}: |f_t1| {} > μ f_n {}",
+                fl.x,
+                mu * fl.z
+            );
+            assert!(
+                fl.y.abs() <= mu * fl.z + tol,
+                "limb {i} vertex {j}: |f_t2| {} > μ f_n {}",
+                fl.y,
+                mu * fl.z
+            );
             // The 4-edge pyramid of eq. 6 is the inscribed one: |f_t1| + |f_t2| ≤ μ f_n.
-            assert!(fl.x.abs() + fl.y.abs() <= mu * fl.z + tol, "limb {i} vertex {j} outside the pyramid");
+            assert!(
+                fl.x.abs() + fl.y.abs() <= mu * fl.z + tol,
+                "limb {i} vertex {j} outside the pyramid"
+            );
             min_slack = min_slack.min((mu * fl.z - fl.x.abs() - fl.y.abs()) / scale);
             let v = c.vertices[j];
             f += fw;
             n += (c.rotation * Vector3::new(v.x, v.y, 0.0)).cross(fw);
         }
-        assert_close(&f, &r.limbs[i].force, 1e-9 * scale, "Σ vertex forces = limb force");
-        assert_close(&n, &r.limbs[i].moment, 1e-9 * scale, "Σ vertex moments = limb moment");
+        assert_close(
+            &f,
+            &r.limbs[i].force,
+            1e-9 * scale,
+            "Σ vertex forces = limb force",
+        );
+        assert_close(
+            &n,
+            &r.limbs[i].moment,
+            1e-9 * scale,
+            "Σ vertex moments = limb moment",
+        );
     }
     min_slack
 }
@@ -174,10 +213,30 @@ fn single_support_zmp_inside_sole_is_returned_unchanged() {
     assert_eq!(r.limbs, split, "α-split must be returned exactly");
     assert_eq!(d.qp_solves(), 0);
     assert_eq!(d.rebuilds(), 0);
+    // The QP (forced) agrees that this wrench is realisable.
+    let mut v = Distributor::new(DistributionSettings {
+        always_solve: true,
+        ..Default::default()
+    })
+    .unwrap();
+    let q = v.solve(&contacts, &desired, &alpha);
+    assert_eq!(q.status, QpStatus::Solved);
+    assert!(q.feasible_input);
+    assert_close(
+        &q.total.force,
+        &desired.force,
+        1e-6 * desired.force.norm(),
+        "QP force",
+    );
+    assert_close(&q.zmp, &r.zmp, 1e-6, "QP zmp");
     assert_close(&r.total.force, &desired.force, 1e-9, "total force");
     assert_close(&r.total.moment, &desired.moment, 1e-9, "total moment");
     // ZMP of the desired wrench on the ground: com − z (p̈_xy)/(g + z̈).
-    let expect = Vector3::new(com.x - 0.8 * acc.x / (G + acc.z), com.y - 0.8 * acc.y / (G + acc.z), 0.0);
+    let expect = Vector3::new(
+        com.x - 0.8 * acc.x / (G + acc.z),
+        com.y - 0.8 * acc.y / (G + acc.z),
+        0.0,
+    );
     assert_close(&r.zmp, &expect, 1e-12, "zmp");
 }
 
@@ -214,13 +273,31 @@ fn zmp_beyond_the_toe_is_moved_to_the_sole_boundary() {
         assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
         assert_eq!(r.status.code(), 1);
         assert!(!r.feasible_input);
-        assert_close(&r.zmp, &expect, 1e-3, "zmp on the boundary, closest to the desired one");
+        assert_close(
+            &r.zmp,
+            &expect,
+            1e-3,
+            "zmp on the boundary, closest to the desired one",
+        );
         let fz = desired.force.z;
-        assert!(((r.total.force.z - fz) / fz).abs() <= 1e-6, "f_z {} vs {fz}", r.total.force.z);
-        assert!(r.total.force.xy().norm() <= 1e-6 * fz, "no tangential force asked: {:?}", r.total.force);
+        assert!(
+            ((r.total.force.z - fz) / fz).abs() <= 1e-6,
+            "f_z {} vs {fz}",
+            r.total.force.z
+        );
+        assert!(
+            r.total.force.xy().norm() <= 1e-6 * fz,
+            "no tangential force asked: {:?}",
+            r.total.force
+        );
         let again = recompute_total(&r, &contacts);
         assert_close(&again.force, &r.total.force, 1e-9 * fz, "recomputed total force");
-        assert_close(&again.moment, &r.total.moment, 1e-9 * fz, "recomputed total moment");
+        assert_close(
+            &again.moment,
+            &r.total.moment,
+            1e-9 * fz,
+            "recomputed total moment",
+        );
         assert_eq!(zmp_on_plane(&r.total, 0.0), Some(r.zmp));
         check_vertex_forces(&d, &r, &contacts, MU, fz);
     }
@@ -243,11 +320,24 @@ fn zmp_beyond_the_toe_of_a_yawed_foot_with_acceleration() {
     let r = d.solve(&contacts, &desired, &alpha);
     assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
     let local = yaw.transpose() * (r.zmp - foot.position);
-    assert!((local.x - 0.12).abs() <= 1e-3 && local.y.abs() <= 1e-3, "zmp in the foot frame {local:?}");
+    assert!(
+        (local.x - 0.12).abs() <= 1e-3 && local.y.abs() <= 1e-3,
+        "zmp in the foot frame {local:?}"
+    );
     let f = desired.force;
-    assert_close(&r.total.force, &f, 1e-6 * f.norm(), "force reproduced (inside the friction pyramid)");
+    assert_close(
+        &r.total.force,
+        &f,
+        1e-6 * f.norm(),
+        "force reproduced (inside the friction pyramid)",
+    );
     let again = recompute_total(&r, &contacts);
-    assert_close(&again.moment, &r.total.moment, 1e-9 * f.norm(), "recomputed total moment");
+    assert_close(
+        &again.moment,
+        &r.total.moment,
+        1e-9 * f.norm(),
+        "recomputed total moment",
+    );
     check_vertex_forces(&d, &r, &contacts, MU, f.norm());
 }
 
@@ -267,9 +357,19 @@ fn double_support_zmp_between_the_feet_is_reproduced() {
     assert!(!r.feasible_input);
     assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
     assert_close(&r.zmp, &want, 1e-4, "zmp");
-    assert_close(&r.total.force, &desired.force, 1e-6 * desired.force.norm(), "force");
+    assert_close(
+        &r.total.force,
+        &desired.force,
+        1e-6 * desired.force.norm(),
+        "force",
+    );
     let again = recompute_total(&r, &contacts);
-    assert_close(&again.moment, &r.total.moment, 1e-9 * desired.force.norm(), "recomputed moment");
+    assert_close(
+        &again.moment,
+        &r.total.moment,
+        1e-9 * desired.force.norm(),
+        "recomputed moment",
+    );
     check_vertex_forces(&d, &r, &contacts, MU, desired.force.z);
     // Both feet push, the left one still more (ratio term).
     assert!(r.limbs[0].force.z > r.limbs[1].force.z && r.limbs[1].force.z > 0.0);
@@ -295,14 +395,20 @@ fn quadruped_friction_beyond_mu_saturates_the_pyramids() {
     let fz = MASS * G;
     let f = Vector3::new(1.0 * fz, 0.0, fz); // needs μ = 1 > 0.7
     let zmp = Vector3::new(0.2, 0.0, 0.04);
-    let desired = Wrench { force: f, moment: zmp.cross(&f) };
+    let desired = Wrench {
+        force: f,
+        moment: zmp.cross(&f),
+    };
     let mut d = distributor();
     let r = d.solve(&contacts, &desired, &alpha);
     assert!(!r.feasible_input);
     assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
     let t = r.total.force;
     // All contacts are flat: the realisable forces are |f_x| + |f_y| ≤ μ f_z. Saturated:
-    assert!(((MU * t.z - t.x.abs() - t.y.abs()) / t.norm()).abs() <= 1e-6, "total force {t:?} not on the cone");
+    assert!(
+        ((MU * t.z - t.x.abs() - t.y.abs()) / t.norm()).abs() <= 1e-6,
+        "total force {t:?} not on the cone"
+    );
     // ... at the point of the cone closest to the desired force (projection on f_x = μ f_z).
     let u = Vector3::new(MU, 0.0, 1.0).normalize();
     let proj = u * f.dot(&u);
@@ -312,27 +418,48 @@ fn quadruped_friction_beyond_mu_saturates_the_pyramids() {
     assert!(min_slack.abs() <= 1e-6, "slack {min_slack}");
     for i in 0..LIMB_COUNT {
         for fv in d.vertex_forces(i) {
-            assert!((MU * fv.z - fv.x.abs() - fv.y.abs()).abs() <= 1e-6 * f.norm(), "vertex force {fv:?}");
+            assert!(
+                (MU * fv.z - fv.x.abs() - fv.y.abs()).abs() <= 1e-6 * f.norm(),
+                "vertex force {fv:?}"
+            );
         }
     }
     let again = recompute_total(&r, &contacts);
     assert_close(&again.force, &t, 1e-9 * f.norm(), "recomputed force");
-    assert_close(&again.moment, &r.total.moment, 1e-9 * f.norm(), "recomputed moment");
+    assert_close(
+        &again.moment,
+        &r.total.moment,
+        1e-9 * f.norm(),
+        "recomputed moment",
+    );
     // The ZMP stays where it was asked (the support polygon is large).
     assert_close(&r.zmp, &Vector3::new(zmp.x, zmp.y, r.zmp.z), 1e-3, "zmp");
-    assert!((r.zmp.z - (0.6 * 0.0 + 0.4 * 0.1)).abs() < 1e-12, "z_ref = Σ α_z p_z");
+    assert!(
+        (r.zmp.z - (0.6 * 0.0 + 0.4 * 0.1)).abs() < 1e-12,
+        "z_ref = Σ α_z p_z"
+    );
 }
 
 #[test]
 fn tilted_hand_contacts_are_handled_in_their_frames() {
     let q = quadruped();
     // Hands on 30° slopes facing the robot (normals tilted towards −x, ±y rolled).
-    let tilt_l = (Rotation3::from_axis_angle(&Vector3::y_axis(), -0.5) * Rotation3::from_axis_angle(&Vector3::x_axis(), 0.2))
-        .into_inner();
-    let tilt_r = (Rotation3::from_axis_angle(&Vector3::y_axis(), -0.5) * Rotation3::from_axis_angle(&Vector3::x_axis(), -0.2))
-        .into_inner();
-    let hl = contact(Vector3::new(0.5, 0.25, 0.6), tilt_l, &[[0.04, 0.04], [-0.04, 0.04], [-0.04, -0.04], [0.04, -0.04]]);
-    let hr = contact(Vector3::new(0.5, -0.25, 0.6), tilt_r, &[[0.04, 0.04], [-0.04, 0.04], [-0.04, -0.04], [0.04, -0.04]]);
+    let tilt_l = (Rotation3::from_axis_angle(&Vector3::y_axis(), -0.5)
+        * Rotation3::from_axis_angle(&Vector3::x_axis(), 0.2))
+    .into_inner();
+    let tilt_r = (Rotation3::from_axis_angle(&Vector3::y_axis(), -0.5)
+        * Rotation3::from_axis_angle(&Vector3::x_axis(), -0.2))
+    .into_inner();
+    let hl = contact(
+        Vector3::new(0.5, 0.25, 0.6),
+        tilt_l,
+        &[[0.04, 0.04], [-0.04, 0.04], [-0.04, -0.04], [0.04, -0.04]],
+    );
+    let hr = contact(
+        Vector3::new(0.5, -0.25, 0.6),
+        tilt_r,
+        &[[0.04, 0.04], [-0.04, 0.04], [-0.04, -0.04], [0.04, -0.04]],
+    );
     let contacts = [Some(&q[0]), Some(&q[1]), Some(&hl), Some(&hr)];
     let alpha = [ratio(0.3), ratio(0.3), ratio(0.2), ratio(0.2)];
     let com = Vector3::new(0.4, 0.0, 0.7);
@@ -342,11 +469,25 @@ fn tilted_hand_contacts_are_handled_in_their_frames() {
     let r = d.solve(&contacts, &desired, &alpha);
     assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
     // The α-split puts the feet CoPs beyond the toes, but the wrench is realisable.
-    assert_close(&r.total.force, &desired.force, 1e-5 * desired.force.norm(), "force");
-    assert_close(&r.total.moment, &desired.moment, 1e-4 * desired.force.norm(), "moment");
+    assert_close(
+        &r.total.force,
+        &desired.force,
+        1e-5 * desired.force.norm(),
+        "force",
+    );
+    assert_close(
+        &r.total.moment,
+        &desired.moment,
+        1e-4 * desired.force.norm(),
+        "moment",
+    );
     check_vertex_forces(&d, &r, &contacts, MU, desired.force.norm());
     let zref = 0.6 * 0.0 + 0.4 * 0.6;
-    assert_eq!(Some(r.zmp), zmp_on_plane(&r.total, zref), "pseudo-ZMP on z = Σ α_z p_z");
+    assert_eq!(
+        Some(r.zmp),
+        zmp_on_plane(&r.total, zref),
+        "pseudo-ZMP on z = Σ α_z p_z"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -379,26 +520,77 @@ fn solver_is_reused_while_the_contacts_do_not_change() {
             let f = fresh.solve(&contacts, &desired, &alpha);
             assert_eq!(fresh.rebuilds(), 1);
             for i in 0..2 {
-                assert_close(&r.limbs[i].force, &f.limbs[i].force, 1e-6, "reused vs fresh force");
-                assert_close(&r.limbs[i].moment, &f.limbs[i].moment, 1e-6, "reused vs fresh moment");
+                assert_close(
+                    &r.limbs[i].force,
+                    &f.limbs[i].force,
+                    1e-6,
+                    "reused vs fresh force",
+                );
+                assert_close(
+                    &r.limbs[i].moment,
+                    &f.limbs[i].moment,
+                    1e-6,
+                    "reused vs fresh moment",
+                );
             }
         }
     }
-    assert_eq!(d.rebuilds(), 1, "no rebuild while only the desired wrench / ratios change");
+    assert_eq!(
+        d.rebuilds(),
+        1,
+        "no rebuild while only the desired wrench / ratios change"
+    );
     assert_eq!(d.qp_solves(), 101);
     // A cheap-path cycle in between does not drop the solver.
-    let r = d.solve(&contacts, &vertical_wrench(Vector3::new(0.0, 0.05, 0.0)), &[ratio(0.5), ratio(0.5), ratio(0.0), ratio(0.0)]);
+    let r = d.solve(
+        &contacts,
+        &vertical_wrench(Vector3::new(0.0, 0.05, 0.0)),
+        &[ratio(0.5), ratio(0.5), ratio(0.0), ratio(0.0)],
+    );
     assert_eq!(r.status, QpStatus::NotNeeded);
     d.solve(&contacts, &vertical_wrench(Vector3::zeros()), &alpha);
     assert_eq!(d.rebuilds(), 1);
-    // Moving a foot is a new configuration.
+    assert_eq!(d.geometry_updates(), 0);
+    // Moving a foot keeps the shape: new values of A (update_A), no rebuild.
     let moved = sole(0.25, -0.1);
-    let r = d.solve(&[Some(&l), Some(&moved), None, None], &vertical_wrench(Vector3::new(0.12, 0.0, 0.0)), &alpha);
+    let step = [Some(&l), Some(&moved), None, None];
+    let want = vertical_wrench(Vector3::new(0.12, 0.0, 0.0));
+    let r = d.solve(&step, &want, &alpha);
     assert_eq!(r.status, QpStatus::Solved);
-    assert_eq!(d.rebuilds(), 2);
+    assert_eq!((d.rebuilds(), d.geometry_updates()), (1, 1));
+    let mut fresh = distributor();
+    let f = fresh.solve(&step, &want, &alpha);
+    assert_close(&r.zmp, &f.zmp, 1e-7, "updated geometry vs fresh solver");
+    assert_close(
+        &r.zmp,
+        &Vector3::new(0.12, 0.0, 0.0),
+        1e-4,
+        "zmp in the hull of the moved feet",
+    );
+    for i in 0..2 {
+        assert_close(
+            &r.limbs[i].force,
+            &f.limbs[i].force,
+            1e-6,
+            "updated geometry vs fresh force",
+        );
+    }
+    // Single support is another shape (built once); coming back to double support reuses the
+    // cached double-support solver.
+    let single = [Some(&l), None, None, None];
+    let one = [ratio(1.0), ratio(0.0), ratio(0.0), ratio(0.0)];
+    for k in 0..3 {
+        assert_eq!(
+            d.solve(&single, &vertical_wrench(Vector3::new(0.3, 0.1, 0.0)), &one)
+                .status,
+            QpStatus::Solved
+        );
+        assert_eq!(d.solve(&step, &want, &alpha).status, QpStatus::Solved);
+        assert_eq!(d.rebuilds(), 2, "cycle {k}");
+    }
     // A clone rebuilds its own solver at its first QP and gives the same result.
     let mut c = d.clone();
-    let r2 = c.solve(&[Some(&l), Some(&moved), None, None], &vertical_wrench(Vector3::new(0.12, 0.0, 0.0)), &alpha);
+    let r2 = c.solve(&step, &want, &alpha);
     assert_eq!(c.rebuilds(), 3);
     assert_close(&r2.zmp, &r.zmp, 1e-9, "clone");
 }
@@ -418,10 +610,20 @@ fn non_finite_input_is_rejected_and_the_previous_result_kept() {
     let mut bad = vertical_wrench(Vector3::new(0.0, 0.1, 0.0));
     bad.force.x = f64::NAN;
     let r = d.solve(&contacts, &bad, &alpha);
-    assert_eq!(r.status, QpStatus::InvalidInput { limb: None, field: InputField::DesiredForce });
+    assert_eq!(
+        r.status,
+        QpStatus::InvalidInput {
+            limb: None,
+            field: InputField::DesiredForce
+        }
+    );
     assert_eq!(r.status.code(), 2);
     assert!(!r.status.is_feasible());
-    assert_eq!((r.limbs, r.total, r.zmp), (good.limbs, good.total, good.zmp), "previous feasible result kept");
+    assert_eq!(
+        (r.limbs, r.total, r.zmp),
+        (good.limbs, good.total, good.zmp),
+        "previous feasible result kept"
+    );
     assert!(r.zmp.iter().all(|v| v.is_finite()));
     assert_eq!(d.failures(), 1);
     assert_eq!(d.last_failure(), Some(r.status));
@@ -430,17 +632,48 @@ fn non_finite_input_is_rejected_and_the_previous_result_kept() {
     let mut bad = vertical_wrench(Vector3::zeros());
     bad.moment.y = f64::INFINITY;
     assert_eq!(d.solve(&contacts, &bad, &alpha).status.code(), 2);
-    let nan_alpha = [Vector3::new(1.0, f64::NAN, 1.0), ratio(0.0), ratio(0.0), ratio(0.0)];
+    let nan_alpha = [
+        Vector3::new(1.0, f64::NAN, 1.0),
+        ratio(0.0),
+        ratio(0.0),
+        ratio(0.0),
+    ];
     let r = d.solve(&contacts, &vertical_wrench(Vector3::zeros()), &nan_alpha);
-    assert_eq!(r.status, QpStatus::InvalidInput { limb: Some(0), field: InputField::Alpha });
+    assert_eq!(
+        r.status,
+        QpStatus::InvalidInput {
+            limb: Some(0),
+            field: InputField::Alpha
+        }
+    );
     let mut broken = left.clone();
     broken.position.z = f64::NAN;
-    let r = d.solve(&[Some(&broken), None, None, None], &vertical_wrench(Vector3::zeros()), &alpha);
-    assert_eq!(r.status, QpStatus::InvalidInput { limb: Some(0), field: InputField::ContactPosition });
+    let r = d.solve(
+        &[Some(&broken), None, None, None],
+        &vertical_wrench(Vector3::zeros()),
+        &alpha,
+    );
+    assert_eq!(
+        r.status,
+        QpStatus::InvalidInput {
+            limb: Some(0),
+            field: InputField::ContactPosition
+        }
+    );
     let mut cw = left.clone();
     cw.vertices[..4].reverse(); // clockwise
-    let r = d.solve(&[Some(&cw), None, None, None], &vertical_wrench(Vector3::zeros()), &alpha);
-    assert_eq!(r.status, QpStatus::InvalidInput { limb: Some(0), field: InputField::ContactVertices });
+    let r = d.solve(
+        &[Some(&cw), None, None, None],
+        &vertical_wrench(Vector3::zeros()),
+        &alpha,
+    );
+    assert_eq!(
+        r.status,
+        QpStatus::InvalidInput {
+            limb: Some(0),
+            field: InputField::ContactVertices
+        }
+    );
     assert_eq!(r.limbs, good.limbs);
     assert_eq!(d.failures(), 5);
 
@@ -461,12 +694,20 @@ fn clarabel_failure_is_reported_and_the_previous_result_kept() {
     let left = sole(0.0, 0.1);
     let contacts = [Some(&left), None, None, None];
     let alpha = [ratio(1.0), ratio(0.0), ratio(0.0), ratio(0.0)];
-    let settings = DistributionSettings { max_iter: 1, ..Default::default() };
+    let settings = DistributionSettings {
+        max_iter: 1,
+        ..Default::default()
+    };
     let mut d = Distributor::new(settings).unwrap();
     let ok = d.solve(&contacts, &vertical_wrench(Vector3::new(0.05, 0.1, 0.0)), &alpha);
     assert_eq!(ok.status, QpStatus::NotNeeded);
     let r = d.solve(&contacts, &vertical_wrench(Vector3::new(0.3, 0.1, 0.0)), &alpha);
-    assert_eq!(r.status, QpStatus::Failed(clarabel::solver::SolverStatus::MaxIterations), "{}", r.status);
+    assert_eq!(
+        r.status,
+        QpStatus::Failed(clarabel::solver::SolverStatus::MaxIterations),
+        "{}",
+        r.status
+    );
     assert_eq!(r.status.code(), 17);
     assert!(r.status.code() >= 2 && !r.status.is_feasible());
     assert_eq!((r.limbs, r.total, r.zmp), (ok.limbs, ok.total, ok.zmp));
@@ -490,15 +731,49 @@ fn settings_are_validated_field_by_field() {
         Err(DistributionError::Invalid { field, .. }) => field,
         Ok(()) => "ok",
     };
-    assert_eq!(field(DistributionSettings { friction: 0.0, ..base }), "friction");
-    assert_eq!(field(DistributionSettings { friction: f64::NAN, ..base }), "friction");
-    assert_eq!(field(DistributionSettings { ratio_weight: -1.0, ..base }), "ratio_weight");
+    assert_eq!(
+        field(DistributionSettings {
+            friction: 0.0,
+            ..base
+        }),
+        "friction"
+    );
+    assert_eq!(
+        field(DistributionSettings {
+            friction: f64::NAN,
+            ..base
+        }),
+        "friction"
+    );
+    assert_eq!(
+        field(DistributionSettings {
+            ratio_weight: -1.0,
+            ..base
+        }),
+        "ratio_weight"
+    );
     let mut w = base.wrench_weight;
     w[4] = 0.0;
-    assert_eq!(field(DistributionSettings { wrench_weight: w, ..base }), "wrench_weight[4]");
-    assert_eq!(field(DistributionSettings { regularization: 0.0, ..base }), "regularization");
+    assert_eq!(
+        field(DistributionSettings {
+            wrench_weight: w,
+            ..base
+        }),
+        "wrench_weight[4]"
+    );
+    assert_eq!(
+        field(DistributionSettings {
+            regularization: 0.0,
+            ..base
+        }),
+        "regularization"
+    );
     assert_eq!(field(DistributionSettings { max_iter: 0, ..base }), "max_iter");
-    let e = Distributor::new(DistributionSettings { friction: -1.0, ..base }).unwrap_err();
+    let e = Distributor::new(DistributionSettings {
+        friction: -1.0,
+        ..base
+    })
+    .unwrap_err();
     assert!(e.to_string().contains("friction"));
     assert_eq!(e.static_message(), "must be finite and > 0");
     let mut d = Distributor::new(base).unwrap();
@@ -514,7 +789,13 @@ fn status_codes_are_stable() {
     let codes = [
         (QpStatus::NotNeeded, 0),
         (QpStatus::Solved, 1),
-        (QpStatus::InvalidInput { limb: None, field: InputField::Alpha }, 2),
+        (
+            QpStatus::InvalidInput {
+                limb: None,
+                field: InputField::Alpha,
+            },
+            2,
+        ),
         (QpStatus::NoContact, 3),
         (QpStatus::SetupFailed, 4),
         (QpStatus::Panicked, 5),
@@ -550,7 +831,11 @@ fn cheap_path_does_not_allocate_and_qp_resolve_allocations_are_bounded() {
         assert_eq!(r.status, QpStatus::NotNeeded);
     }
     let after = allocated();
-    assert_eq!((after.0 - before.0, after.1 - before.1), (0, 0), "cheap path allocated");
+    assert_eq!(
+        (after.0 - before.0, after.1 - before.1),
+        (0, 0),
+        "cheap path allocated"
+    );
 
     // QP path: first solve builds the solver (allocates), re-solves reuse it.
     let outside = |k: usize| vertical_wrench(Vector3::new(0.9 + 0.001 * k as f64, 0.0, 0.04));
@@ -564,15 +849,38 @@ fn cheap_path_does_not_allocate_and_qp_resolve_allocations_are_bounded() {
     let b2 = allocated();
     assert_eq!(d.rebuilds(), 1);
     let per_solve = ((b2.0 - b1.0) as f64 / n as f64, (b2.1 - b1.1) as f64 / n as f64);
+    // New geometry of the same shape (a hand moves): update_A + re-solve.
+    let mut moved = q[2].clone();
+    let mut m = 0;
+    let c0 = allocated();
+    for k in 0..10 {
+        moved.position.x = 0.55 + 0.01 * (k + 1) as f64;
+        let contacts = [Some(&q[0]), Some(&q[1]), Some(&moved), Some(&q[3])];
+        assert_eq!(d.solve(&contacts, &outside(k), &alpha).status, QpStatus::Solved);
+        m += 1;
+    }
+    let c1 = allocated();
+    assert_eq!((d.rebuilds(), d.geometry_updates()), (1, 10));
+    let per_update = ((c1.0 - c0.0) as f64 / m as f64, (c1.1 - c0.1) as f64 / m as f64);
     println!(
-        "QP 4 limbs (4+4+3+3 vertices, 56 λ): rebuild {} allocations / {} bytes; \
-         re-solve {:.1} allocations / {:.0} bytes per cycle (all inside clarabel)",
+        "QP 4 limbs (4+4+3+3 vertices, 56 λ): solver build {} allocations / {} bytes; \
+         re-solve {:.1} allocations / {:.0} bytes per cycle; new geometry (update_A) + re-solve \
+         {:.1} allocations / {:.0} bytes per cycle (all inside clarabel's solve)",
         b1.0 - b0.0,
         b1.1 - b0.1,
         per_solve.0,
-        per_solve.1
+        per_solve.1,
+        per_update.0,
+        per_update.1
     );
-    assert!(per_solve.0 <= 64.0 && per_solve.1 <= 16384.0, "QP re-solve allocates {per_solve:?}");
+    assert!(
+        per_solve.0 <= 2.0 && per_solve.1 <= 2048.0,
+        "QP re-solve allocates {per_solve:?}"
+    );
+    assert!(
+        per_update.0 <= 2.0 && per_update.1 <= 2048.0,
+        "QP geometry update allocates {per_update:?}"
+    );
 
     // Failure path with invalid input does not allocate either.
     let mut bad = inside;
@@ -618,9 +926,19 @@ fn report_qp_timing() {
     let q = quadruped();
     let hl = contact(Vector3::new(0.55, 0.2, 0.1), Matrix3::identity(), &square);
     let hr = contact(Vector3::new(0.55, -0.2, 0.1), Matrix3::identity(), &square);
-    type Case<'a> = (&'a str, [Option<&'a Contact>; LIMB_COUNT], [Vector3<f64>; LIMB_COUNT], f64);
+    type Case<'a> = (
+        &'a str,
+        [Option<&'a Contact>; LIMB_COUNT],
+        [Vector3<f64>; LIMB_COUNT],
+        f64,
+    );
     let cases: [Case; 2] = [
-        ("2 limbs x 4 vertices (32 λ)", [Some(&q[0]), Some(&q[1]), None, None], [ratio(0.9), ratio(0.1), ratio(0.0), ratio(0.0)], 0.0),
+        (
+            "2 limbs x 4 vertices (32 λ)",
+            [Some(&q[0]), Some(&q[1]), None, None],
+            [ratio(0.9), ratio(0.1), ratio(0.0), ratio(0.0)],
+            0.0,
+        ),
         (
             "4 limbs x 4 vertices (64 λ)",
             [Some(&q[0]), Some(&q[1]), Some(&hl), Some(&hr)],
@@ -664,7 +982,10 @@ fn report_qp_timing() {
         for _ in 0..100_000 {
             std::hint::black_box(d.solve(std::hint::black_box(&both), &w, &alpha));
         }
-        println!("  cheap check (2 limbs): {:.3} µs per call", (thread_time() - t) * 1e6 / 100_000.0);
+        println!(
+            "  cheap check (2 limbs): {:.3} µs per call",
+            (thread_time() - t) * 1e6 / 100_000.0
+        );
     }
 }
 
@@ -676,7 +997,10 @@ struct Lcg(u64);
 
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
     fn range(&mut self, a: f64, b: f64) -> f64 {
@@ -687,10 +1011,15 @@ impl Lcg {
 #[test]
 fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
     let q = quadruped();
-    let tilt = (Rotation3::from_axis_angle(&Vector3::y_axis(), -0.4) * Rotation3::from_axis_angle(&Vector3::z_axis(), 0.3))
-        .into_inner();
+    let tilt = (Rotation3::from_axis_angle(&Vector3::y_axis(), -0.4)
+        * Rotation3::from_axis_angle(&Vector3::z_axis(), 0.3))
+    .into_inner();
     let slope_hand = contact(Vector3::new(0.5, 0.25, 0.5), tilt, &HAND);
-    let yawed = contact(Vector3::new(0.2, -0.15, 0.03), Rotation3::from_axis_angle(&Vector3::z_axis(), -0.4).into_inner(), &SOLE);
+    let yawed = contact(
+        Vector3::new(0.2, -0.15, 0.03),
+        Rotation3::from_axis_angle(&Vector3::z_axis(), -0.4).into_inner(),
+        &SOLE,
+    );
     let configs: [[Option<&Contact>; LIMB_COUNT]; 4] = [
         [Some(&q[0]), None, None, None],
         [Some(&q[0]), Some(&yawed), None, None],
@@ -699,6 +1028,14 @@ fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
     ];
     let mut rng = Lcg(12345);
     let mut d = distributor();
+    // Verifier: always solves the QP, so that every split the cheap check accepted is shown
+    // realisable by vertex forces (eq. 6-8) independently of the check's reasoning.
+    let mut verify = Distributor::new(DistributionSettings {
+        friction: MU,
+        always_solve: true,
+        ..Default::default()
+    })
+    .unwrap();
     let (mut solved, mut cheap) = (0, 0);
     let mut worst = (0.0f64, 0.0f64);
     for case in 0..240 {
@@ -732,9 +1069,15 @@ fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
             }
             w
         } else {
-            let f = Vector3::new(rng.range(-0.9, 0.9), rng.range(-0.9, 0.9), 1.0) * MASS * G * rng.range(0.5, 1.5);
+            let f = Vector3::new(rng.range(-0.9, 0.9), rng.range(-0.9, 0.9), 1.0)
+                * MASS
+                * G
+                * rng.range(0.5, 1.5);
             let zmp = Vector3::new(rng.range(-0.4, 0.9), rng.range(-0.4, 0.4), 0.0);
-            Wrench { force: f, moment: zmp.cross(&f) + Vector3::new(0.0, 0.0, rng.range(-5.0, 5.0)) }
+            Wrench {
+                force: f,
+                moment: zmp.cross(&f) + Vector3::new(0.0, 0.0, rng.range(-5.0, 5.0)),
+            }
         };
         let r = d.solve(&contacts, &desired, &alpha);
         let scale = desired.force.norm();
@@ -742,7 +1085,56 @@ fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
             QpStatus::NotNeeded => {
                 cheap += 1;
                 assert_close(&r.total.force, &desired.force, 1e-9 * scale, "cheap path force");
-                assert_close(&r.total.moment, &desired.moment, 1e-9 * scale, "cheap path moment");
+                assert_close(
+                    &r.total.moment,
+                    &desired.moment,
+                    1e-9 * scale,
+                    "cheap path moment",
+                );
+                let v = verify.solve(&contacts, &desired, &alpha);
+                assert_eq!(v.status, QpStatus::Solved);
+                assert!(v.feasible_input);
+                check_vertex_forces(&verify, &v, &contacts, MU, scale);
+                assert_close(
+                    &v.total.force,
+                    &desired.force,
+                    1e-6 * scale,
+                    "accepted split realisable: force",
+                );
+                assert_close(
+                    &v.total.moment,
+                    &desired.moment,
+                    1e-4 * scale,
+                    "accepted split realisable: moment",
+                );
+                // Per limb too: each accepted limb wrench is realisable on its own contact.
+                for (i, c) in contacts.iter().enumerate() {
+                    let Some(c) = c else { continue };
+                    let mut one = [None; LIMB_COUNT];
+                    one[i] = Some(*c);
+                    let mut a1 = [Vector3::zeros(); LIMB_COUNT];
+                    a1[i] = ratio(1.0);
+                    let f = r.limbs[i].force;
+                    let w = Wrench {
+                        force: f,
+                        moment: c.position.cross(&f) + r.limbs[i].moment,
+                    };
+                    let v = verify.solve(&one, &w, &a1);
+                    assert_eq!(v.status, QpStatus::Solved);
+                    let s1 = f.norm().max(1e-9);
+                    assert_close(
+                        &v.total.force,
+                        &f,
+                        1e-6 * s1,
+                        "accepted limb wrench realisable: force",
+                    );
+                    assert_close(
+                        &v.total.moment,
+                        &w.moment,
+                        1e-4 * s1,
+                        "accepted limb wrench realisable: moment",
+                    );
+                }
             }
             QpStatus::Solved => {
                 solved += 1;
@@ -757,10 +1149,69 @@ fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
             let ef = (r.total.force - desired.force).norm() / scale;
             let en = (r.total.moment - desired.moment).norm() / scale;
             worst = (worst.0.max(ef), worst.1.max(en));
-            assert!(ef <= 1e-6, "case {case}: realisable force not reproduced, relative error {ef:e}");
-            assert!(en <= 1e-4, "case {case}: realisable moment not reproduced, error {en:e} m");
+            assert!(
+                ef <= 1e-6,
+                "case {case}: realisable force not reproduced, relative error {ef:e}"
+            );
+            assert!(
+                en <= 1e-4,
+                "case {case}: realisable moment not reproduced, error {en:e} m"
+            );
         }
     }
-    println!("sweep: {solved} QPs, {cheap} cheap; worst realisable errors: force {:.1e} (relative), moment {:.1e} m", worst.0, worst.1);
-    assert!(solved > 60 && cheap > 0, "sweep must exercise both paths ({solved} QPs, {cheap} cheap)");
+    println!(
+        "sweep: {solved} QPs, {cheap} cheap, {} solver builds, {} geometry updates; \
+         worst realisable errors: force {:.1e} (relative), moment {:.1e} m",
+        d.rebuilds(),
+        d.geometry_updates(),
+        worst.0,
+        worst.1
+    );
+    assert!(
+        solved > 60 && cheap > 0,
+        "sweep must exercise both paths ({solved} QPs, {cheap} cheap)"
+    );
+    // Configurations 2 and 3 share a shape: their switches go through update_A.
+    assert_eq!(d.rebuilds(), 3);
+    assert!(d.geometry_updates() > 20);
+}
+
+// ---------------------------------------------------------------------------------------------
+// State save/restore (FMU): serde keeps everything but the solvers.
+
+#[test]
+fn serde_round_trip_keeps_the_last_feasible_result() {
+    let (l, rr) = (sole(0.0, 0.1), sole(0.0, -0.1));
+    let contacts = [Some(&l), Some(&rr), None, None];
+    let alpha = [ratio(0.9), ratio(0.1), ratio(0.0), ratio(0.0)];
+    let mut d = distributor();
+    let r = d.solve(&contacts, &vertical_wrench(Vector3::new(0.02, 0.0, 0.0)), &alpha);
+    assert_eq!(r.status, QpStatus::Solved);
+    let mut bad = vertical_wrench(Vector3::zeros());
+    bad.moment.x = f64::NAN;
+    let failed = d.solve(&contacts, &bad, &alpha);
+    let bytes = postcard::to_allocvec(&d).unwrap();
+    let mut back: Distributor = postcard::from_bytes(&bytes).unwrap();
+    assert_eq!(back.last_feasible(), d.last_feasible());
+    assert_eq!(back.last_failure(), Some(failed.status));
+    assert_eq!(back.settings(), d.settings());
+    assert_eq!((back.rebuilds(), back.qp_solves(), back.failures()), (1, 1, 1));
+    assert_eq!(back.vertex_forces(0), d.vertex_forces(0));
+    // The restored distributor rebuilds its solver and answers the same.
+    let w = vertical_wrench(Vector3::new(0.05, -0.01, 0.0));
+    let (a, b) = (d.solve(&contacts, &w, &alpha), back.solve(&contacts, &w, &alpha));
+    assert_eq!(back.rebuilds(), 2);
+    assert_close(&a.zmp, &b.zmp, 1e-9, "restored");
+    // A clarabel status survives the round trip too.
+    let s = QpStatus::Failed(clarabel::solver::SolverStatus::InsufficientProgress);
+    let t: QpStatus = postcard::from_bytes(&postcard::to_allocvec(&s).unwrap()).unwrap();
+    assert_eq!(t, s);
+    // Invalid settings are refused on restore.
+    let mut broken = distributor();
+    broken.set_friction(0.5).unwrap();
+    let mut bytes = postcard::to_allocvec(&broken).unwrap();
+    let mu = 0.5f64.to_le_bytes();
+    let at = bytes.windows(8).position(|w| w == mu).unwrap();
+    bytes[at..at + 8].copy_from_slice(&(-1.0f64).to_le_bytes());
+    assert!(postcard::from_bytes::<Distributor>(&bytes).is_err());
 }

@@ -19,11 +19,16 @@ fn core() -> Generator {
 }
 
 fn sensing_input() -> StepInput {
-    StepInput { contact_sensing: true, ..StepInput::default() }
+    StepInput {
+        contact_sensing: true,
+        ..StepInput::default()
+    }
 }
 
 fn has_log(s: &Slave, needles: &[&str]) -> bool {
-    s.logs().iter().any(|e| e.status == ERROR && needles.iter().all(|n| e.message.contains(n)))
+    s.logs()
+        .iter()
+        .any(|e| e.status == ERROR && needles.iter().all(|n| e.message.contains(n)))
 }
 
 #[test]
@@ -86,7 +91,11 @@ fn every_fmi2_function_is_exported() {
     assert_eq!(v.to_str().unwrap(), "2.0");
     let p = unsafe { std::ffi::CStr::from_ptr(fmu.api.fmi2GetTypesPlatform()) };
     assert_eq!(p.to_str().unwrap(), "default");
-    assert_eq!(fmu.guid, multicontact_com::fmi::model_description::guid_of_built_in(), "FMU is stale");
+    assert_eq!(
+        fmu.guid,
+        multicontact_com::fmi::model_description::guid_of_built_in(),
+        "FMU is stale"
+    );
 }
 
 /// Closed loop with an ideal plant (measured wrench = last reference wrench), one control
@@ -109,7 +118,11 @@ fn full_run_equals_core_bit_for_bit() {
     assert!(s.real("com.x") > 1.0, "the default plan walks forward");
     assert!(s.real("computeTime") >= 0.0);
     assert_eq!(s.terminate(), OK);
-    assert!(s.logs().is_empty(), "nothing logged with logging off: {:?}", s.logs());
+    assert!(
+        s.logs().is_empty(),
+        "nothing logged with logging off: {:?}",
+        s.logs()
+    );
 }
 
 /// Variable communication steps: every grid point in (t, t+h] runs, inputs held.
@@ -119,7 +132,18 @@ fn variable_step_sizes_run_the_cycles_on_the_grid() {
     s.init(10.0);
     let mut g = core();
     let mut input = sensing_input();
-    let hs = [DT, 3.0 * DT, 0.5 * DT, 0.5 * DT, 2.5 * DT, 0.5 * DT, 7.0 * DT, 0.3 * DT, 0.7 * DT, 0.25 * DT];
+    let hs = [
+        DT,
+        3.0 * DT,
+        0.5 * DT,
+        0.5 * DT,
+        2.5 * DT,
+        0.5 * DT,
+        7.0 * DT,
+        0.3 * DT,
+        0.7 * DT,
+        0.25 * DT,
+    ];
     let mut t = 10.0;
     let mut k: u64 = 0;
     for round in 0..40 {
@@ -199,7 +223,10 @@ fn fmu_state_rollback_is_bit_exact() {
     assert_eq!(s.deserialize(&garbage).0, ERROR);
     let mut small = vec![0u8; 8];
     let api = &s.fmu.api;
-    assert_eq!(unsafe { api.fmi2SerializeFMUstate(s.c, st, small.as_mut_ptr().cast(), small.len()) }, ERROR);
+    assert_eq!(
+        unsafe { api.fmi2SerializeFMUstate(s.c, st, small.as_mut_ptr().cast(), small.len()) },
+        ERROR
+    );
     assert_eq!(s.set_state(std::ptr::null_mut()), ERROR);
 
     assert_eq!(s.free_state(&mut st), OK);
@@ -235,7 +262,11 @@ fn reset_and_rerun_equals_the_first_run() {
 fn illegal_call_order_is_refused_and_logged() {
     let mut s = Slave::new(Fmu::get(), "order", false);
     assert_eq!(s.do_step_at(0.0, DT), ERROR);
-    assert!(has_log(&s, &["fmi2DoStep", "illegal call sequence", "Instantiated"]), "{:?}", s.logs());
+    assert!(
+        has_log(&s, &["fmi2DoStep", "illegal call sequence", "Instantiated"]),
+        "{:?}",
+        s.logs()
+    );
     assert_eq!(s.get_reals(&[vr("com.x")]).0, ERROR);
     assert!(has_log(&s, &["fmi2GetReal", "Instantiated"]));
     assert_eq!(s.exit_init(), ERROR);
@@ -253,13 +284,20 @@ fn illegal_call_order_is_refused_and_logged() {
     let mut v = 0.0;
     let api = &s.fmu.api;
     assert_eq!(unsafe { api.fmi2CancelStep(s.c) }, ERROR);
-    assert_eq!(unsafe { api.fmi2GetRealStatus(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut v) }, OK);
+    assert_eq!(
+        unsafe { api.fmi2GetRealStatus(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut v) },
+        OK
+    );
     assert_eq!(s.step(DT), OK);
     assert_eq!(s.terminate(), OK);
     assert_eq!(s.do_step_at(s.time, DT), ERROR);
     assert!(has_log(&s, &["fmi2DoStep", "Terminated"]));
     assert_eq!(s.set_real("modification.comHeightOffset", 0.1), ERROR);
-    assert_eq!(s.get_reals(&[vr("com.x")]).0, OK, "getters stay legal after terminate");
+    assert_eq!(
+        s.get_reals(&[vr("com.x")]).0,
+        OK,
+        "getters stay legal after terminate"
+    );
     assert!(s.logs().iter().all(|e| e.format_ok && e.instance == "order"));
 }
 
@@ -279,20 +317,44 @@ fn null_pointers_unknown_references_and_bad_nvr_are_errors() {
         assert_eq!(api.fmi2SetTime(null, 0.0), ERROR);
         api.fmi2FreeInstance(null);
         // No callbacks, wrong GUID, wrong type, no name: no instance.
-        let (n, g) = (CString::new("x").unwrap(), CString::new(fmu.guid.as_str()).unwrap());
+        let (n, g) = (
+            CString::new("x").unwrap(),
+            CString::new(fmu.guid.as_str()).unwrap(),
+        );
         assert!(api
-            .fmi2Instantiate(n.as_ptr(), fmi2Type_fmi2CoSimulation, g.as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0)
+            .fmi2Instantiate(
+                n.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                g.as_ptr(),
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0
+            )
             .is_null());
         // A non-instance pointer is refused (its first word is not the instance tag).
         let mut fake = [0u64; 32];
         assert_eq!(api.fmi2Terminate(fake.as_mut_ptr().cast()), ERROR);
     }
-    let e = Slave::try_new(fmu, "g", "{00000000-0000-0000-0000-000000000000}", None, fmi2Type_fmi2CoSimulation, false)
+    let e = Slave::try_new(
+        fmu,
+        "g",
+        "{00000000-0000-0000-0000-000000000000}",
+        None,
+        fmi2Type_fmi2CoSimulation,
+        false,
+    )
+    .err()
+    .unwrap();
+    assert!(e.1.iter().any(|l| l.message.contains("fmuGUID")), "{:?}", e.1);
+    let e = Slave::try_new(fmu, "me", &fmu.guid, None, fmi2Type_fmi2ModelExchange, false)
         .err()
         .unwrap();
-    assert!(e.1.iter().any(|l| l.message.contains("fmuGUID")), "{:?}", e.1);
-    let e = Slave::try_new(fmu, "me", &fmu.guid, None, fmi2Type_fmi2ModelExchange, false).err().unwrap();
-    assert!(e.1.iter().any(|l| l.message.contains("Co-Simulation only")), "{:?}", e.1);
+    assert!(
+        e.1.iter().any(|l| l.message.contains("Co-Simulation only")),
+        "{:?}",
+        e.1
+    );
 
     let mut s = Slave::new(fmu, "args", false);
     s.init(0.0);
@@ -301,7 +363,11 @@ fn null_pointers_unknown_references_and_bad_nvr_are_errors() {
         assert!(s.take_error().unwrap().contains("argument `vr` is NULL"));
         assert_eq!(api.fmi2GetReal(s.c, r.as_ptr(), 1, std::ptr::null_mut()), ERROR);
         assert!(s.take_error().unwrap().contains("argument `value` is NULL"));
-        assert_eq!(api.fmi2GetReal(s.c, std::ptr::null(), 0, std::ptr::null_mut()), OK, "nvr = 0 needs no arrays");
+        assert_eq!(
+            api.fmi2GetReal(s.c, std::ptr::null(), 0, std::ptr::null_mut()),
+            OK,
+            "nvr = 0 needs no arrays"
+        );
         assert_eq!(api.fmi2GetReal(s.c, r.as_ptr(), 1 << 20, x.as_mut_ptr()), ERROR);
         assert!(s.take_error().unwrap().contains("nvr"));
         assert_eq!(api.fmi2SetString(s.c, r.as_ptr(), 1, std::ptr::null()), ERROR);
@@ -310,10 +376,19 @@ fn null_pointers_unknown_references_and_bad_nvr_are_errors() {
         assert_eq!(api.fmi2SetString(s.c, pr.as_ptr(), 1, nulls.as_ptr()), ERROR);
         assert!(s.take_error().unwrap().contains("value[0]"));
         let mut st: fmi2Status = 0;
-        assert_eq!(api.fmi2GetStatus(s.c, fmi2StatusKind_fmi2DoStepStatus, &mut st), ERROR);
-        assert_eq!(api.fmi2GetRealStatus(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, std::ptr::null_mut()), ERROR);
+        assert_eq!(
+            api.fmi2GetStatus(s.c, fmi2StatusKind_fmi2DoStepStatus, &mut st),
+            ERROR
+        );
+        assert_eq!(
+            api.fmi2GetRealStatus(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, std::ptr::null_mut()),
+            ERROR
+        );
         let mut term: fmi2Boolean = 1;
-        assert_eq!(api.fmi2GetBooleanStatus(s.c, fmi2StatusKind_fmi2Terminated, &mut term), OK);
+        assert_eq!(
+            api.fmi2GetBooleanStatus(s.c, fmi2StatusKind_fmi2Terminated, &mut term),
+            OK
+        );
         assert_eq!(term, 0);
         let cats = [std::ptr::null::<std::ffi::c_char>()];
         assert_eq!(api.fmi2SetDebugLogging(s.c, 1, 1, cats.as_ptr()), ERROR);
@@ -321,9 +396,16 @@ fn null_pointers_unknown_references_and_bad_nvr_are_errors() {
     }
     for bad in [9999u32, 0, 4096, u32::MAX] {
         assert_eq!(s.get_reals(&[bad]).0, ERROR);
-        assert!(s.take_error().unwrap().contains(&format!("unknown value reference {bad}")));
+        assert!(s
+            .take_error()
+            .unwrap()
+            .contains(&format!("unknown value reference {bad}")));
     }
-    assert_eq!(s.get_reals(&[vr("phase")]).0, ERROR, "Integer VR through fmi2GetReal");
+    assert_eq!(
+        s.get_reals(&[vr("phase")]).0,
+        ERROR,
+        "Integer VR through fmi2GetReal"
+    );
     assert!(s.take_error().unwrap().contains("`phase`"));
     assert_eq!(s.get_ints(&[vr("com.x")]).0, ERROR);
     assert_eq!(s.set_real("com.x", 1.0), ERROR);
@@ -338,7 +420,10 @@ fn null_pointers_unknown_references_and_bad_nvr_are_errors() {
         assert_eq!(api.fmi2NewDiscreteStates(s.c, &mut ev), ERROR);
         assert_eq!(api.fmi2GetDerivatives(s.c, x.as_mut_ptr(), 1), ERROR);
         let o = [0];
-        assert_eq!(api.fmi2GetRealOutputDerivatives(s.c, r.as_ptr(), 1, o.as_ptr(), x.as_mut_ptr()), ERROR);
+        assert_eq!(
+            api.fmi2GetRealOutputDerivatives(s.c, r.as_ptr(), 1, o.as_ptr(), x.as_mut_ptr()),
+            ERROR
+        );
         assert!(s.take_error().unwrap().contains("maxOutputDerivativeOrder"));
         let mut d = [0.0];
         assert_eq!(
@@ -348,7 +433,10 @@ fn null_pointers_unknown_references_and_bad_nvr_are_errors() {
     }
     // A batch with one bad VR changes nothing.
     let before = s.real("modification.comHeightOffset");
-    assert_eq!(s.set_reals(&[vr("modification.comHeightOffset"), 9999], &[0.05, 1.0]), ERROR);
+    assert_eq!(
+        s.set_reals(&[vr("modification.comHeightOffset"), 9999], &[0.05, 1.0]),
+        ERROR
+    );
     assert_eq!(s.real("modification.comHeightOffset").to_bits(), before.to_bits());
     // Still fully usable.
     assert_eq!(s.step(DT), OK);
@@ -377,13 +465,34 @@ fn bad_parameters_fail_at_exit_initialization_mode() {
     init_error(|s| assert_eq!(s.set_real("mass", 0.0), OK), &["`mass`"]);
     init_error(|s| assert_eq!(s.set_real("dt", 0.0), OK), &["`dt`"]);
     init_error(|s| assert_eq!(s.set_real("dt", -0.005), OK), &["`dt`"]);
-    init_error(|s| assert_eq!(s.set_real("previewTime", 1.6012), OK), &["`previewTime`", "multiple"]);
-    init_error(|s| assert_eq!(s.set_real("shortTermPoles[2]", 1.5), OK), &["`shortTermPoles[2]`", "unit circle"]);
-    init_error(|s| assert_eq!(s.set_real("shortTermPoles[1]", -1.0), OK), &["`shortTermPoles[1]`"]);
-    init_error(|s| assert_eq!(s.set_real("friction", f64::NAN), OK), &["`friction`"]);
-    init_error(|s| assert_eq!(s.set_int("contactDebounce", -1), OK), &["`contactDebounce`"]);
-    init_error(|s| assert_eq!(s.set_string("plan", "/nonexistent/plan.toml"), OK), &["`plan`", "cannot read", "/nonexistent/plan.toml"]);
-    init_error(|s| assert_eq!(s.set_string("plan", "initial_com_height = \n[[phase]"), OK), &["`plan`", "line"]);
+    init_error(
+        |s| assert_eq!(s.set_real("previewTime", 1.6012), OK),
+        &["`previewTime`", "multiple"],
+    );
+    init_error(
+        |s| assert_eq!(s.set_real("shortTermPoles[2]", 1.5), OK),
+        &["`shortTermPoles[2]`", "unit circle"],
+    );
+    init_error(
+        |s| assert_eq!(s.set_real("shortTermPoles[1]", -1.0), OK),
+        &["`shortTermPoles[1]`"],
+    );
+    init_error(
+        |s| assert_eq!(s.set_real("friction", f64::NAN), OK),
+        &["`friction`"],
+    );
+    init_error(
+        |s| assert_eq!(s.set_int("contactDebounce", -1), OK),
+        &["`contactDebounce`"],
+    );
+    init_error(
+        |s| assert_eq!(s.set_string("plan", "/nonexistent/plan.toml"), OK),
+        &["`plan`", "cannot read", "/nonexistent/plan.toml"],
+    );
+    init_error(
+        |s| assert_eq!(s.set_string("plan", "initial_com_height = \n[[phase]"), OK),
+        &["`plan`", "line"],
+    );
     init_error(
         |s| {
             let text = "initial_com_height = 0.8\n[[phase]]\nduration = 1.0\n[phase.contacts.left_foot]\nposition = [0, 0.1, 0]\nratio = 0.7\n";
@@ -399,7 +508,11 @@ fn a_bad_parameter_can_be_fixed_in_initialization_mode() {
     assert_eq!(s.setup(0.0), OK);
     assert_eq!(s.enter_init(), OK);
     assert_eq!(s.set_real("mass", -3.0), OK);
-    assert_eq!(s.get_reals(&[vr("com.x")]).0, ERROR, "outputs need valid parameters");
+    assert_eq!(
+        s.get_reals(&[vr("com.x")]).0,
+        ERROR,
+        "outputs need valid parameters"
+    );
     assert!(s.take_error().unwrap().contains("`mass`"));
     assert_eq!(s.exit_init(), ERROR);
     assert_eq!(s.set_real("mass", 65.0), OK);
@@ -463,9 +576,15 @@ fn tunable_parameters_and_plan_change_online() {
     assert_eq!(a.set_real("shortTermPoles[1]", 1.5), ERROR);
     assert!(a.take_error().unwrap().contains("shortTermPoles[1]"));
     assert_eq!(a.real("shortTermPoles[1]"), 0.015);
-    assert_eq!(a.set_string("plan", "initial_com_height = 0.8\n[[phase]\n"), ERROR);
+    assert_eq!(
+        a.set_string("plan", "initial_com_height = 0.8\n[[phase]\n"),
+        ERROR
+    );
     let msg = a.take_error().unwrap();
-    assert!(msg.contains("`plan`") && msg.contains("old plan keeps running"), "{msg}");
+    assert!(
+        msg.contains("`plan`") && msg.contains("old plan keeps running"),
+        "{msg}"
+    );
     assert_eq!(a.set_string("plan", "/nonexistent.toml"), ERROR);
     assert_eq!(a.get_string(vr("plan")), (OK, String::new()));
     step_both(&mut a, &mut b, 100);
@@ -522,18 +641,33 @@ fn log_categories_are_honoured() {
         assert_eq!(s.step(DT), OK);
     }
     let logs = s.logs();
-    assert!(logs.iter().any(|e| e.category == "logEvents" && e.message.contains("fmi2ExitInitializationMode")));
-    assert!(logs.iter().any(|e| e.category == "logEvents" && e.message.contains("phase 0 -> 1")), "{logs:?}");
+    assert!(logs
+        .iter()
+        .any(|e| e.category == "logEvents" && e.message.contains("fmi2ExitInitializationMode")));
+    assert!(
+        logs.iter()
+            .any(|e| e.category == "logEvents" && e.message.contains("phase 0 -> 1")),
+        "{logs:?}"
+    );
     assert!(logs.iter().all(|e| e.category == "logEvents" && e.format_ok));
     s.clear_logs();
     let bad = [CString::new("logNothing").unwrap()];
     let bp: Vec<_> = bad.iter().map(|c| c.as_ptr()).collect();
     assert_eq!(unsafe { api.fmi2SetDebugLogging(s.c, 1, 1, bp.as_ptr()) }, ERROR);
     assert!(s.take_error().unwrap().contains("logNothing"));
-    assert_eq!(unsafe { api.fmi2SetDebugLogging(s.c, 1, 0, std::ptr::null()) }, OK);
+    assert_eq!(
+        unsafe { api.fmi2SetDebugLogging(s.c, 1, 0, std::ptr::null()) },
+        OK
+    );
     assert_eq!(s.step(DT), OK);
-    assert!(s.logs().iter().any(|e| e.category == "logAll" && e.message.contains("fmi2DoStep")));
-    assert_eq!(unsafe { api.fmi2SetDebugLogging(s.c, 0, 0, std::ptr::null()) }, OK);
+    assert!(s
+        .logs()
+        .iter()
+        .any(|e| e.category == "logAll" && e.message.contains("fmi2DoStep")));
+    assert_eq!(
+        unsafe { api.fmi2SetDebugLogging(s.c, 0, 0, std::ptr::null()) },
+        OK
+    );
     s.clear_logs();
     assert_eq!(s.step(DT), OK);
     assert!(s.logs().is_empty());
@@ -547,5 +681,30 @@ fn outputs_are_available_in_initialization_mode() {
     assert_eq!(s.enter_init(), OK);
     assert_eq!(s.snapshot(), core_snapshot(core().output()));
     assert_eq!(s.exit_init(), OK);
+    assert_eq!(s.snapshot(), core_snapshot(core().output()));
+}
+
+#[test]
+fn a_relative_plan_path_is_found_in_the_resources() {
+    let mut s = Slave::new(Fmu::get(), "relative", false);
+    assert_eq!(s.setup(0.0), OK);
+    assert_eq!(s.enter_init(), OK);
+    assert_eq!(s.set_string("plan", "default_plan.toml"), OK);
+    assert_eq!(s.exit_init(), OK, "{:?}", s.logs());
+    assert_eq!(s.snapshot(), core_snapshot(core().output()));
+    let e = Slave::try_new(
+        Fmu::get(),
+        "nores",
+        &Fmu::get().guid,
+        None,
+        fmi2Type_fmi2CoSimulation,
+        true,
+    );
+    let mut s = e.unwrap_or_else(|_| panic!("instantiate without resources"));
+    s.init(0.0);
+    assert!(s
+        .logs()
+        .iter()
+        .any(|l| l.message.contains("built-in copy of the default plan")));
     assert_eq!(s.snapshot(), core_snapshot(core().output()));
 }

@@ -5,24 +5,27 @@
 //! (x = [x, ẋ, ẍ], jerk input, p = x − (z_c/g) ẍ, constant z_c, ΔT sampling). Condensed
 //! over the horizon i = 1..=F:
 //!   p_{k+i} = C A^i x_k + Σ_{j<i} C A^{i−1−j} B u_{k+j},  i.e.  p = S x_k + T U,
-//! with T lower-triangular Toeplitz (F×F) and U the F jerks (decision variables); likewise
-//! the CoM velocity ẋ = S_v x_k + T_v U. The QP
-//!   minimise  Σ_i (p_{k+i} − p_ref,k+i)² + q_v Σ_i ẋ_{k+i}² + r Σ_j u_{k+j}²
+//! with T lower-triangular Toeplitz (F×F) and U the F jerks (decision variables). The QP
+//!   minimise  Σ_i (p_{k+i} − p_ref,k+i)² + r Σ_j u_{k+j}² + w_T (ξ_{k+F} − p_ref,k+F)²
 //!   s.t.      p_ref,k+i − β ≤ p_{k+i} ≤ p_ref,k+i + β      (β = 0.1 m, 2F box inequalities)
-//! has the dense F×F Hessian 2(TᵀT + q_v T_vᵀT_v + rI) and the dense 2F×F constraint matrix
-//! [T; −T].
+//! has the dense F×F Hessian 2(TᵀT + rI + w_T t tᵀ) and the dense 2F×F constraint matrix
+//! [T; −T]. ξ = x + ẋ/ω (ω = √(g/z_c)) is the DCM, ξ_{k+F} = c_ξ A^F x_k + tᵀU.
 //!
-//! The small CoM-velocity weight q_v is needed for a *working* controller: the ZMP-only cost
-//! is blind to the divergent mode x ∝ e^{ωt} (its ZMP x − (z_c/g)ẍ is 0), and with the jerk
-//! regularisation alone the receding-horizon loop lets the CoM run away for horizons up to
-//! F = 160 (0.8 s); it only tracks at F = 320. The term changes neither the size nor the
-//! structure of the QP.
+//! The terminal DCM term (weight w_T; the benchmark uses 100) is what makes the receding
+//! horizon loop *work* at short horizons: the ZMP-only cost is blind to the divergent mode
+//! x ∝ e^{ωt} (its ZMP x − (z_c/g)ẍ is 0), and with the jerk regularisation alone the closed
+//! loop lets the CoM run away after a 0.1 m ZMP step for F ≤ 160 (0.8 s); it only tracks at
+//! F = 320. The term is a rank-one update of the dense Hessian: it changes neither the size
+//! nor the structure of the QP.
+//!
 //! Each cycle builds the whole problem as clarabel `CscMatrix`es from the current state and
 //! reference window (a real MPC with changing references does this), solves it with a fresh
 //! `DefaultSolver`, checks `SolverStatus::Solved` (fails loudly otherwise), applies the first
 //! jerk and advances the state. Both axes: two QPs per cycle.
 //!
 //! Bench-only code: not part of the library.
+
+#![allow(dead_code)] // each includer (bench, test) uses its own subset
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
@@ -38,13 +41,13 @@ pub struct CondensedMpc {
     s: Vec<[f64; 3]>,
     /// Toeplitz column h_m = C A^m B, m = 0..F−1 (T[i][j] = h_{i−j}).
     h: Vec<f64>,
-    /// Toeplitz column of T_v: hv_m = C_v A^m B, C_v = [0, 1, 0].
-    hv: Vec<f64>,
-    /// Rows C_v A^i, i = 1..=F.
-    sv: Vec<[f64; 3]>,
-    /// Velocity weight q_v.
-    qv: f64,
-    /// Upper triangle of the Hessian 2(TᵀT + q_v T_vᵀT_v + rI), column-major (column j: rows 0..=j).
+    /// c_ξ A^F: terminal DCM of the free response.
+    xi_free: [f64; 3],
+    /// t_j = c_ξ A^{F−1−j} B.
+    xi_t: Vec<f64>,
+    /// Terminal DCM weight w_T.
+    wt: f64,
+    /// Upper triangle of the Hessian 2(TᵀT + rI + w_T t tᵀ), column-major (column j: rows 0..=j).
     hess: Vec<f64>,
     bound: f64,
     x: [[f64; 3]; 2],
@@ -60,11 +63,12 @@ pub struct CondensedMpc {
 }
 
 impl CondensedMpc {
-    /// MPC with horizon `f`, period `dt`, CoM height `zc`, gravity `g`, jerk weight `r`, CoM
-    /// velocity weight `qv`, ZMP band ±`bound` around the reference; at rest over `init` with
-    /// the whole window `init`.
+    /// MPC with horizon `f`, period `dt`, CoM height `zc`, gravity `g`, jerk weight `r`,
+    /// terminal DCM weight `wt`, ZMP band ±`bound` around the reference; at rest over `init`
+    /// with the whole window `init`.
     #[allow(clippy::too_many_arguments)]
-    pub fn new(f: usize, dt: f64, zc: f64, g: f64, r: f64, qv: f64, bound: f64, init: [f64; 2]) -> Self {
+    pub fn new(f: usize, dt: f64, zc: f64, g: f64, r: f64, wt: f64, bound: f64, init: [f64; 2]) -> Self {
+        assert!(f >= 1);
         let a = [[1.0, dt, dt * dt / 2.0], [0.0, 1.0, dt], [0.0, 0.0, 1.0]];
         let b = [dt * dt * dt / 6.0, dt * dt / 2.0, dt];
         let c = [1.0, 0.0, -zc / g];
@@ -87,19 +91,20 @@ impl CondensedMpc {
             v
         };
         let cam = powers(c);
-        let cvam = powers([0.0, 1.0, 0.0]);
         let s: Vec<[f64; 3]> = cam[1..].to_vec();
-        let sv: Vec<[f64; 3]> = cvam[1..].to_vec();
         let h: Vec<f64> = (0..f).map(|m| dot(cam[m], b)).collect();
-        let hv: Vec<f64> = (0..f).map(|m| dot(cvam[m], b)).collect();
-        // (TᵀT)_{jl} = Σ_{i ≥ max(j,l)} h_{i−j} h_{i−l}, likewise T_vᵀT_v.
+        let xiam = powers([1.0, (zc / g).sqrt(), 0.0]);
+        let xi_free = xiam[f];
+        let xi_t: Vec<f64> = (0..f).map(|j| dot(xiam[f - 1 - j], b)).collect();
+        // (TᵀT)_{jl} = Σ_{i ≥ max(j,l)} h_{i−j} h_{i−l}.
         let mut hess = Vec::with_capacity(f * (f + 1) / 2);
         for l in 0..f {
             for j in 0..=l {
                 let mut sum = 0.0;
                 for i in l..f {
-                    sum += h[i - j] * h[i - l] + qv * hv[i - j] * hv[i - l];
+                    sum += h[i - j] * h[i - l];
                 }
+                sum += wt * xi_t[j] * xi_t[l];
                 if j == l {
                     sum += r;
                 }
@@ -114,9 +119,9 @@ impl CondensedMpc {
             c,
             s,
             h,
-            hv,
-            sv,
-            qv,
+            xi_free,
+            xi_t,
+            wt,
             hess,
             bound,
             x: [[init[0], 0.0, 0.0], [init[1], 0.0, 0.0]],
@@ -128,11 +133,6 @@ impl CondensedMpc {
         }
     }
 
-    /// Horizon F.
-    pub fn horizon(&self) -> usize {
-        self.f
-    }
-
     /// ZMP band half-width β [m].
     pub fn bound(&self) -> f64 {
         self.bound
@@ -141,6 +141,11 @@ impl CondensedMpc {
     /// CoM state [x, ẋ, ẍ] of axis `a`.
     pub fn state(&self, a: usize) -> [f64; 3] {
         self.x[a]
+    }
+
+    /// Replace the CoM state of axis `a` (a measured state).
+    pub fn set_state(&mut self, a: usize, x: [f64; 3]) {
+        self.x[a] = x;
     }
 
     /// Overwrite reference p_ref,k+i of the current window (i ∈ 1..=F).
@@ -160,11 +165,15 @@ impl CondensedMpc {
         let w = &self.refs[a][self.head..self.head + f];
         // Free response minus reference: e_i = C A^{i+1} x − p_ref,k+1+i.
         let e: Vec<f64> = (0..f).map(|i| self.s[i][0] * x[0] + self.s[i][1] * x[1] + self.s[i][2] * x[2] - w[i]).collect();
-        // Free velocity response ev_i = C_v A^{i+1} x.
-        let ev: Vec<f64> = (0..f).map(|i| self.sv[i][0] * x[0] + self.sv[i][1] * x[1] + self.sv[i][2] * x[2]).collect();
-        // q = 2 (Tᵀ e + q_v T_vᵀ ev).
+        // Terminal DCM error of the free response.
+        let xf = &self.xi_free;
+        let exi = xf[0] * x[0] + xf[1] * x[1] + xf[2] * x[2] - w[f - 1];
+        // q = 2 (Tᵀ e + w_T t e_ξ).
         let q: Vec<f64> = (0..f)
-            .map(|j| 2.0 * (j..f).map(|i| self.h[i - j] * e[i] + self.qv * self.hv[i - j] * ev[i]).sum::<f64>())
+            .map(|j| {
+                let s: f64 = (j..f).map(|i| self.h[i - j] * e[i]).sum();
+                2.0 * (s + self.wt * self.xi_t[j] * exi)
+            })
             .collect();
         // P: upper triangle of the dense Hessian.
         let mut colptr = Vec::with_capacity(f + 1);

@@ -18,6 +18,8 @@
 //!
 //! Bench-only code: not part of the library.
 
+#![allow(dead_code)] // each includer (bench, test) uses its own subset
+
 use nalgebra::{Matrix1x4, Matrix3, Matrix4, RowVector3, Vector3, Vector4};
 
 /// Gains of the preview controller, computed once at setup.

@@ -17,6 +17,8 @@
 //!
 //! Bench-only code: not part of the library.
 
+#![allow(dead_code)] // each includer (bench, test) uses its own subset
+
 use multicontact_com::generator::long_term::{LongTermState, NodeDynamics};
 
 /// Cached eq. 18 matrices of one node, one axis: A_k row-major and B_k.

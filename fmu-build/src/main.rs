@@ -49,7 +49,12 @@ struct Options {
 }
 
 fn parse(args: &[String]) -> Result<Option<Options>, String> {
-    let mut o = Options { out: None, lib: None, write_md: false, md_only: false };
+    let mut o = Options {
+        out: None,
+        lib: None,
+        write_md: false,
+        md_only: false,
+    };
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -65,7 +70,9 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
 }
 
 fn workspace_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
 }
 
 fn target_dir() -> PathBuf {
@@ -91,7 +98,9 @@ fn build_library() -> Result<PathBuf, String> {
         .status()
         .map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {
-        return Err(format!("cargo build --release -p multicontact-com --lib failed ({status})"));
+        return Err(format!(
+            "cargo build --release -p multicontact-com --lib failed ({status})"
+        ));
     }
     let lib = target_dir().join("release").join("libmulticontact_com.so");
     if lib.is_file() {
@@ -121,7 +130,8 @@ fn zip_fmu(out: &Path, entries: &[(String, Vec<u8>, u32)]) -> Result<(), String>
             .compression_method(CompressionMethod::Deflated)
             .last_modified_time(DateTime::default())
             .unix_permissions(*mode);
-        z.start_file(name.as_str(), opts).map_err(|e| format!("zip {name}: {e}"))?;
+        z.start_file(name.as_str(), opts)
+            .map_err(|e| format!("zip {name}: {e}"))?;
         z.write_all(data).map_err(|e| format!("zip {name}: {e}"))?;
     }
     z.finish().map_err(|e| format!("zip: {e}"))?;
@@ -150,9 +160,15 @@ fn run(o: Options) -> Result<(), String> {
         ("modelDescription.xml".to_string(), xml.into_bytes(), 0o644),
         (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), so, 0o755),
         ("resources/default_plan.toml".to_string(), plan, 0o644),
-        ("documentation/index.html".to_string(), documentation_html(table).into_bytes(), 0o644),
+        (
+            "documentation/index.html".to_string(),
+            documentation_html(table).into_bytes(),
+            0o644,
+        ),
     ];
-    let out = o.out.unwrap_or_else(|| target_dir().join("fmu").join(format!("{MODEL_IDENTIFIER}.fmu")));
+    let out = o
+        .out
+        .unwrap_or_else(|| target_dir().join("fmu").join(format!("{MODEL_IDENTIFIER}.fmu")));
     zip_fmu(&out, &entries)?;
     let shown = out.canonicalize().unwrap_or(out);
     println!("{}", shown.display());

@@ -702,3 +702,79 @@ const _: () = {
     let _: fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
     let _: fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::model_description::guid_of_built_in;
+    use crate::fmi::state::State;
+
+    unsafe fn ready_instance() -> fmi2Component {
+        let cb = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        let guid = std::ffi::CString::new(guid_of_built_in()).unwrap();
+        let c = fmi2Instantiate(
+            c"p".as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status_fmi2OK);
+        c
+    }
+
+    fn state(c: fmi2Component) -> State {
+        // SAFETY: `c` is a live instance in these tests.
+        unsafe { &*c.cast::<Instance>() }.state()
+    }
+
+    #[test]
+    fn a_caught_panic_enters_error_and_never_unwinds() {
+        unsafe {
+            let c = ready_instance();
+            assert_eq!(fmi2DoStep(c, 0.0, 0.005, 1), fmi2Status_fmi2OK);
+            let s = guarded(c, Call::DoStep, |_| panic!("boom"));
+            assert_eq!(s, Status::Error);
+            assert_eq!(state(c), State::Error);
+            // In Error: no stepping, but getters and reset work.
+            assert_eq!(fmi2DoStep(c, 0.005, 0.005, 1), fmi2Status_fmi2Error);
+            let (vr, mut v) = ([200u32], [0.0f64]);
+            assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, v.as_mut_ptr()), fmi2Status_fmi2OK);
+            assert_eq!(fmi2Reset(c), fmi2Status_fmi2OK);
+            assert_eq!(state(c), State::Instantiated);
+            // A panic during reset is fatal: nothing is answered any more but free.
+            assert_eq!(guarded(c, Call::Reset, |_| panic!("in reset")), Status::Error);
+            assert_eq!(state(c), State::Fatal);
+            assert_eq!(fmi2Reset(c), fmi2Status_fmi2Error);
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2Error);
+            fmi2FreeInstance(c);
+        }
+    }
+
+    #[test]
+    fn an_fmu_state_taken_before_an_error_restores_the_run() {
+        unsafe {
+            let c = ready_instance();
+            let mut st: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!(fmi2GetFMUstate(c, &mut st), fmi2Status_fmi2OK);
+            let _ = guarded(c, Call::DoStep, |_| panic!("boom"));
+            assert_eq!(state(c), State::Error);
+            assert_eq!(fmi2SetFMUstate(c, st), fmi2Status_fmi2OK);
+            assert_eq!(state(c), State::StepComplete);
+            assert_eq!(fmi2DoStep(c, 0.0, 0.005, 1), fmi2Status_fmi2OK);
+            assert_eq!(fmi2FreeFMUstate(c, &mut st), fmi2Status_fmi2OK);
+            fmi2FreeInstance(c);
+        }
+    }
+}

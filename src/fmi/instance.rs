@@ -82,27 +82,27 @@ pub type Arg<T> = Result<T, ArgError>;
 /// Parameters in FMI units, as buffered between `fmi2Set*` and the generator.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ParamValues {
-    /// `mass` [kg].
+    /// `mass` \[kg\].
     pub mass: f64,
-    /// `gravity` [m/s²].
+    /// `gravity` \[m/s²\].
     pub gravity: f64,
-    /// `dt` [s].
+    /// `dt` \[s\].
     pub dt: f64,
-    /// `previewTime` [s].
+    /// `previewTime` \[s\].
     pub preview_time: f64,
     /// `shortTermPoles[1..3]`.
     pub poles: [f64; 3],
-    /// `angularMomentumRate.{x,y}` [N·m].
+    /// `angularMomentumRate.{x,y}` \[N·m\].
     pub angular_momentum_rate: [f64; 2],
-    /// `minPendulumHeight` [m].
+    /// `minPendulumHeight` \[m\].
     pub min_pendulum_height: f64,
-    /// `contactThreshold` [N].
+    /// `contactThreshold` \[N\].
     pub contact_threshold: f64,
-    /// `contactDebounce` [cycles].
+    /// `contactDebounce` \[cycles\].
     pub contact_debounce: i32,
-    /// `timingMargin` [s].
+    /// `timingMargin` \[s\].
     pub timing_margin: f64,
-    /// `landingSpeed` [m/s].
+    /// `landingSpeed` \[m/s\].
     pub landing_speed: f64,
     /// `friction`.
     pub friction: f64,
@@ -237,17 +237,17 @@ fn param_error(table: &Table, e: &ParamError, values: &ParamValues) -> String {
 /// Inputs in FMI units (held constant over a communication step).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
-    /// Measured force per limb [N].
+    /// Measured force per limb \[N\].
     pub force: [[f64; 3]; LIMB_COUNT],
-    /// Measured moment per limb [N·m].
+    /// Measured moment per limb \[N·m\].
     pub moment: [[f64; 3]; LIMB_COUNT],
-    /// `modification.nextLandingOffset` [m].
+    /// `modification.nextLandingOffset` \[m\].
     pub landing_offset: [f64; 3],
-    /// `modification.currentDurationChange` [s].
+    /// `modification.currentDurationChange` \[s\].
     pub current_duration_change: f64,
-    /// `modification.nextDurationChange` [s].
+    /// `modification.nextDurationChange` \[s\].
     pub next_duration_change: f64,
-    /// `modification.comHeightOffset` [m].
+    /// `modification.comHeightOffset` \[m\].
     pub com_height_offset: f64,
 }
 
@@ -1552,4 +1552,41 @@ fn install_quiet_panic_hook() {
 /// The default plan file next to a resources directory (for tools).
 pub fn default_plan_path(resources: &Path) -> PathBuf {
     resources.join(DEFAULT_PLAN_FILE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resource_uris() {
+        assert_eq!(
+            resource_dir("file:///tmp/a%20b/resources"),
+            Some(PathBuf::from("/tmp/a b/resources"))
+        );
+        assert_eq!(
+            resource_dir("file:/x/resources"),
+            Some(PathBuf::from("/x/resources"))
+        );
+        assert_eq!(resource_dir("file://localhost/x"), Some(PathBuf::from("/x")));
+        assert_eq!(resource_dir("file://otherhost/x"), None);
+        assert_eq!(resource_dir("http://x/y"), None);
+        assert_eq!(resource_dir("file:///bad%zz"), None);
+    }
+
+    #[test]
+    fn params_convert_with_fmi_names_in_errors() {
+        let t = Table::get();
+        let m = Model::initial(t);
+        assert_eq!(m.params.to_params(t).unwrap(), Params::default());
+        let mut p = m.params;
+        p.preview_time = 0.0051;
+        assert!(p.to_params(t).unwrap_err().contains("`previewTime`"));
+        let mut p = m.params;
+        p.poles[2] = 2.0;
+        assert!(p.to_params(t).unwrap_err().contains("`shortTermPoles[3]` = 2"));
+        let mut p = m.params;
+        p.preview_time = 0.005;
+        assert!(p.to_params(t).unwrap_err().contains("2 to 100000"));
+    }
 }

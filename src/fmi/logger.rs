@@ -4,8 +4,8 @@
 //! Log categories (declared in `modelDescription.xml`, switched by `fmi2SetDebugLogging`):
 //! `logStatusError` (errors: always passed to the logger, whatever the switches say, so a
 //! master never misses why a call failed), `logStatusWarning`, `logEvents` (initialization,
-//! phase changes, replanning, resets) and `logAll` (everything, including a trace of the
-//! calls that change the instance). `fmi2Instantiate(loggingOn = true)` enables all
+//! phase changes, replanning, resets) and `logAll` (everything, including a trace of every
+//! FMI call). `fmi2Instantiate(loggingOn = true)` enables all
 //! categories, `false` none.
 
 use fmi_sys::fmi2;
@@ -77,7 +77,7 @@ impl Category {
             Category::StatusError => "Errors (always passed to the logger).",
             Category::StatusWarning => "Warnings.",
             Category::Events => "Initialization, phase changes, replanning, resets.",
-            Category::All => "Everything, including a trace of the calls that change the instance.",
+            Category::All => "Everything, including a trace of every FMI call.",
         }
     }
 

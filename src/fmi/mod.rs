@@ -1,7 +1,7 @@
 //! The FMI 2.0 Co-Simulation FMU around the generator core.
 //!
 //! * [`functions`]: every function of `fmi2Functions.h`, exported with its C name and the
-//!   `fmi-sys` types. Each body is one [`fmi_boundary!`] (panic boundary + null-checked
+//!   `fmi-sys` types. Each body is one `fmi_boundary!` (panic boundary + null-checked
 //!   instance deref) around one call into [`instance::Instance`].
 //! * [`state`]: the call-sequence state machine as data (one allowed-state mask per call).
 //! * [`instance`]: the safe instance (buffers, generator, FMU states).

@@ -135,27 +135,27 @@ impl Start {
 /// Axis indices are 0 = x, 1 = y, 2 = z; `Pole` is 0-based (FMI name 1-based).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Access {
-    /// Parameter `mass` [kg].
+    /// Parameter `mass` \[kg\].
     Mass,
-    /// Parameter `gravity` [m/s²].
+    /// Parameter `gravity` \[m/s²\].
     Gravity,
-    /// Parameter `dt`, the control period ΔT [s].
+    /// Parameter `dt`, the control period ΔT \[s\].
     Dt,
-    /// Parameter `previewTime` T_p = F·ΔT [s].
+    /// Parameter `previewTime` T_p = F·ΔT \[s\].
     PreviewTime,
     /// Parameter `shortTermPoles[i+1]`.
     Pole(u8),
-    /// Parameter `angularMomentumRate.{x,y}` [N·m].
+    /// Parameter `angularMomentumRate.{x,y}` \[N·m\].
     AngularMomentumRate(u8),
-    /// Parameter `minPendulumHeight` [m].
+    /// Parameter `minPendulumHeight` \[m\].
     MinPendulumHeight,
-    /// Parameter `contactThreshold` [N].
+    /// Parameter `contactThreshold` \[N\].
     ContactThreshold,
-    /// Parameter `contactDebounce` [cycles].
+    /// Parameter `contactDebounce` \[cycles\].
     ContactDebounce,
-    /// Parameter `timingMargin` [s].
+    /// Parameter `timingMargin` \[s\].
     TimingMargin,
-    /// Parameter `landingSpeed` [m/s].
+    /// Parameter `landingSpeed` \[m/s\].
     LandingSpeed,
     /// Parameter `friction`.
     Friction,
@@ -163,45 +163,45 @@ pub enum Access {
     ContactSensing,
     /// Parameter `plan` (String).
     Plan,
-    /// Input: measured force of a limb, axis [N].
+    /// Input: measured force of a limb, axis \[N\].
     MeasuredForce(Limb, u8),
-    /// Input: measured moment of a limb, axis [N·m].
+    /// Input: measured moment of a limb, axis \[N·m\].
     MeasuredMoment(Limb, u8),
-    /// Input: next landing position offset, axis [m].
+    /// Input: next landing position offset, axis \[m\].
     LandingOffset(u8),
-    /// Input: current phase duration change [s].
+    /// Input: current phase duration change \[s\].
     CurrentDurationChange,
-    /// Input: next phase duration change [s].
+    /// Input: next phase duration change \[s\].
     NextDurationChange,
-    /// Input: CoM height offset [m].
+    /// Input: CoM height offset \[m\].
     ComHeightOffset,
-    /// Output: CoM position [m].
+    /// Output: CoM position \[m\].
     Com(u8),
-    /// Output: CoM velocity [m/s].
+    /// Output: CoM velocity \[m/s\].
     ComVel(u8),
-    /// Output: CoM acceleration [m/s²].
+    /// Output: CoM acceleration \[m/s²\].
     ComAcc(u8),
-    /// Output: generated (feasible) ZMP [m].
+    /// Output: generated (feasible) ZMP \[m\].
     Zmp(u8),
-    /// Output: planned ZMP [m].
+    /// Output: planned ZMP \[m\].
     PlannedZmp(u8),
-    /// Output: ω per horizontal axis [1/s].
+    /// Output: ω per horizontal axis \[1/s\].
     Omega(u8),
     /// Output: current phase index.
     Phase,
-    /// Output: time left in the current phase [s].
+    /// Output: time left in the current phase \[s\].
     PhaseTimeLeft,
-    /// Output: accumulated timing shift [s].
+    /// Output: accumulated timing shift \[s\].
     TimingShift,
     /// Output: missed-contact count.
     MissedContacts,
     /// Output: QP status of the force distribution.
     QpStatus,
-    /// Output: wall-clock compute time of the last `fmi2DoStep` [µs].
+    /// Output: wall-clock compute time of the last `fmi2DoStep` \[µs\].
     ComputeTime,
-    /// Output: reference position of a limb [m].
+    /// Output: reference position of a limb \[m\].
     LimbPosition(Limb, u8),
-    /// Output: reference velocity of a limb [m/s].
+    /// Output: reference velocity of a limb \[m/s\].
     LimbVelocity(Limb, u8),
     /// Output: limb in contact according to the (adjusted) plan.
     InContact(Limb),
@@ -209,9 +209,9 @@ pub enum Access {
     ContactDetected(Limb),
     /// Output: force distribution ratio of a limb.
     Ratio(Limb, u8),
-    /// Output: reference force of a limb [N].
+    /// Output: reference force of a limb \[N\].
     Force(Limb, u8),
-    /// Output: reference moment of a limb [N·m].
+    /// Output: reference moment of a limb \[N·m\].
     Moment(Limb, u8),
 }
 

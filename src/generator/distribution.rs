@@ -22,7 +22,9 @@
 //! and the yaw moment not exceeding what the remaining friction can surely produce (see
 //! [`Distributor::solve`]). If every limb passes, the α-split *is* realisable by eq. 6-7 and is
 //! returned unchanged ([`QpStatus::NotNeeded`]). The check is sufficient, not necessary: a
-//! rejected split only costs a QP, whose optimum then reproduces the desired wrench.
+//! rejected but realisable split only costs a QP, whose optimum then reproduces the desired
+//! wrench up to the weight trade-offs (≈ 1e-10 relative in force, ≈ 1e-5 m in ZMP in the
+//! tests).
 //!
 //! # QP
 //!
@@ -37,10 +39,20 @@
 //! x = [λ; r; d] with the equalities A λ − r = w_d (6 rows), F_i λ − d_i = α_i ∘ f_d (3 rows per
 //! limb in contact), λ ∈ ℝ₊ⁿ (clarabel `NonnegativeConeT`), and
 //! P = blkdiag(2ε I, 2 Mᵀ W² M, 2ρ I), q = 0. The desired wrench and the ratios only enter the
-//! right-hand side b; the desired ZMP only enters the 6×6 block of P. Between cycles with the
-//! same contact configuration the solver is therefore kept and only `update_b` and `update_P`
-//! (values, same sparsity) are called before re-solving: no rebuild. The solver is rebuilt
-//! only when the set of limbs in contact, a contact position, rotation or polygon changes.
+//! right-hand side b; the desired ZMP only enters the 6×6 block of P (q stays 0). Between
+//! cycles with the same contacts the solver is therefore kept and only `update_b` and
+//! `update_P` (values, same sparsity) are called before re-solving: no rebuild. The sparsity
+//! depends only on the contact *shape* (which limbs are in contact and their vertex counts);
+//! a new position, rotation or polygon of the same shape only changes the values of A, which
+//! are loaded with `update_A` (A keeps all 10 entries of every λ column, structural zeros
+//! included, and clarabel's presolve and zero dropping are disabled so updates are allowed).
+//! Solvers are cached per shape (up to [`MAX_CACHED_SOLVERS`]); one is built only the first
+//! time a shape is met (or after a settings change).
+//!
+//! Why the lifted form rather than a dense P = 2(AᵀW²A + …) with the desired wrench in q
+//! (`update_q`): the dense form makes the KKT factorisation dense in λ; measured with clarabel
+//! 0.11 it is 1.5× (2 limbs) to 3× (4 limbs) slower than the lifted form. Both keep the
+//! solver across cycles.
 //!
 //! # Realised ZMP
 //!
@@ -63,10 +75,14 @@
 //! # Allocation
 //!
 //! The cheap path allocates nothing. On the QP path this module allocates nothing per cycle
-//! either (b and the values of P are preallocated and passed to clarabel's in-place
-//! updaters); clarabel's own `update_b`, `update_P` and `solve` are measured by the
-//! integration test `tests/distribution.rs` with a counting global allocator. Rebuilds (contact
-//! configuration change) allocate the matrices and clarabel's workspace.
+//! either (b and the values of A and P are preallocated and passed to clarabel's in-place
+//! updaters, which do not allocate). clarabel's `solve` itself makes one allocation per call
+//! (≈ 400 bytes, freed before it returns): it resets its internal `Timers` at the start of
+//! every solve (`clarabel/src/timers/timers.rs`, `reset_timer("solve")` replaces the sub-timer
+//! `HashMap`) and the first `start_subtimer` re-creates the map's table. This cannot be turned
+//! off through clarabel's API. Building a solver for a new contact shape allocates the
+//! matrices and clarabel's workspace (≈ 120 allocations, ≈ 160 kB for 4 limbs).
+//! `tests/distribution.rs` measures all of this with a counting global allocator.
 
 use super::limb::LIMB_COUNT;
 use super::plan::{Contact, MAX_VERTICES};
@@ -82,7 +98,9 @@ pub const PYRAMID_EDGES: usize = 4;
 pub const MAX_LAMBDA: usize = LIMB_COUNT * MAX_VERTICES * PYRAMID_EDGES;
 
 /// Names of the six wrench components, in the order of [`DistributionSettings::wrench_weight`].
-pub const WRENCH_COMPONENTS: [&str; 6] = ["force.x", "force.y", "force.z", "moment.x", "moment.y", "moment.z"];
+pub const WRENCH_COMPONENTS: [&str; 6] = [
+    "force.x", "force.y", "force.z", "moment.x", "moment.y", "moment.z",
+];
 
 /// The active contacts of one cycle: `Some(contact)` for each limb in contact
 /// (index = `Limb::index`). Only `position`, `rotation`, `vertices` and `n_vertices` are used;
@@ -107,6 +125,14 @@ pub struct DistributionSettings {
     pub regularization: f64,
     /// Iteration limit of clarabel per solve (bounds the cycle time). Default 50.
     pub max_iter: u32,
+    /// clarabel's iterative refinement of every KKT solve. Default `false`: about 40 % faster
+    /// here and no measurable difference on the tests' and the random sweep's solutions
+    /// (termination still uses clarabel's exact residuals and tolerances 1e-8).
+    pub iterative_refinement: bool,
+    /// Solve the QP every cycle even when the cheap check accepts the α-split (the check is
+    /// still evaluated and reported in [`DistributionResult::feasible_input`]). For
+    /// verification, or to always get the optimised distribution. Default `false`.
+    pub always_solve: bool,
 }
 
 impl Default for DistributionSettings {
@@ -117,6 +143,8 @@ impl Default for DistributionSettings {
             wrench_weight: [1e3, 1e3, 1e3, 10.0, 10.0, 10.0],
             regularization: 1e-9,
             max_iter: 50,
+            iterative_refinement: false,
+            always_solve: false,
         }
     }
 }
@@ -157,7 +185,13 @@ impl DistributionSettings {
             "wrench_weight[4]",
             "wrench_weight[5]",
         ];
-        let bad = |field, value, message| Err(DistributionError::Invalid { field, value, message });
+        let bad = |field, value, message| {
+            Err(DistributionError::Invalid {
+                field,
+                value,
+                message,
+            })
+        };
         if !(self.friction.is_finite() && self.friction > 0.0) {
             return bad("friction", self.friction, "must be finite and > 0");
         }
@@ -305,7 +339,9 @@ impl std::fmt::Display for QpStatus {
         match self {
             QpStatus::NotNeeded => f.write_str("not needed (desired wrench feasible)"),
             QpStatus::Solved => f.write_str("solved"),
-            QpStatus::InvalidInput { limb: Some(l), field } => write!(f, "invalid input: limb {l}, `{}`", field.name()),
+            QpStatus::InvalidInput { limb: Some(l), field } => {
+                write!(f, "invalid input: limb {l}, `{}`", field.name())
+            }
             QpStatus::InvalidInput { limb: None, field } => write!(f, "invalid input: `{}`", field.name()),
             QpStatus::NoContact => f.write_str("no limb in contact for a non-zero wrench"),
             QpStatus::SetupFailed => f.write_str("QP setup/update rejected by clarabel"),
@@ -331,7 +367,9 @@ pub struct DistributionResult {
     pub total: Wrench,
     /// Feasible ZMP: centre of pressure of `total` on the plane z = z_ref (module docs).
     pub zmp: Vector3<f64>,
-    /// `true` when the desired wrench passed the cheap check (status `NotNeeded`).
+    /// `true` when the α-split of the desired wrench passed the cheap check (status
+    /// `NotNeeded`, or `Solved` with [`DistributionSettings::always_solve`]); `false` for
+    /// rejected input.
     pub feasible_input: bool,
 }
 
@@ -364,7 +402,12 @@ struct LimbGeom {
 
 impl LimbGeom {
     fn of(c: &Contact) -> Self {
-        LimbGeom { position: c.position, rotation: c.rotation, vertices: c.vertices, n_vertices: c.n_vertices }
+        LimbGeom {
+            position: c.position,
+            rotation: c.rotation,
+            vertices: c.vertices,
+            n_vertices: c.n_vertices,
+        }
     }
 
     /// Same geometry as `c` (exact comparison of the used fields).
@@ -372,7 +415,8 @@ impl LimbGeom {
         self.n_vertices == c.n_vertices
             && self.position == c.position
             && self.rotation == c.rotation
-            && self.vertices[..self.n_vertices.min(MAX_VERTICES)] == c.vertices[..c.n_vertices.min(MAX_VERTICES)]
+            && self.vertices[..self.n_vertices.min(MAX_VERTICES)]
+                == c.vertices[..c.n_vertices.min(MAX_VERTICES)]
     }
 }
 
@@ -496,16 +540,67 @@ fn limb_feasible(c: &Contact, w: &Wrench, mu: f64) -> bool {
     false
 }
 
-/// Everything of one built QP (one contact configuration).
-struct Qp {
-    key: [Option<LimbGeom>; LIMB_COUNT],
-    solver: DefaultSolver<f64>,
+/// Sparsity shape of a QP: the vertex count of each limb in contact (0 = not in contact).
+/// Two configurations with the same shape share one solver; only A's values differ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Shape([usize; LIMB_COUNT]);
+
+impl Shape {
+    fn of(contacts: &ContactSet) -> Self {
+        Shape(contacts.map(|c| c.map_or(0, |c| c.n_vertices)))
+    }
+}
+
+/// Most clarabel solvers kept at once (one per contact shape: the limbs in contact and their
+/// vertex counts; the least recently used is evicted).
+/// A walking plan uses a handful of shapes (double support, each single support, quadruped
+/// phases), so after each shape was met once no solver is built any more.
+pub const MAX_CACHED_SOLVERS: usize = 8;
+
+/// Index layout of the QP of one [`Shape`].
+#[derive(Clone, Copy, Debug)]
+struct Layout {
     /// First λ of each limb in contact.
     offset: [usize; LIMB_COUNT],
     /// Index of each limb in contact among the limbs in contact (rows of the ratio term).
     active: [Option<usize>; LIMB_COUNT],
     n_active: usize,
     n_lambda: usize,
+}
+
+impl Layout {
+    fn of(shape: Shape) -> Self {
+        let mut l = Layout {
+            offset: [0; LIMB_COUNT],
+            active: [None; LIMB_COUNT],
+            n_active: 0,
+            n_lambda: 0,
+        };
+        for (i, &m) in shape.0.iter().enumerate() {
+            if m > 0 {
+                l.offset[i] = l.n_lambda;
+                l.active[i] = Some(l.n_active);
+                l.n_active += 1;
+                l.n_lambda += PYRAMID_EDGES * m;
+            }
+        }
+        l
+    }
+
+    /// Rows of the equality constraints: 6 wrench rows + 3 ratio rows per limb in contact.
+    fn n_eq(&self) -> usize {
+        6 + 3 * self.n_active
+    }
+
+    /// Variables x = [λ; r; d].
+    fn n_x(&self) -> usize {
+        self.n_lambda + self.n_eq()
+    }
+}
+
+/// Geometry-dependent data of a QP: edges, lever arms and the values of A.
+struct Geometry {
+    key: [Option<LimbGeom>; LIMB_COUNT],
     /// Moment reference of the A rows: centroid of all contact vertices (world).
     center: Vector3<f64>,
     /// Largest distance the moment reference point may be moved from `center` [m].
@@ -514,22 +609,206 @@ struct Qp {
     edges: [[Vector3<f64>; PYRAMID_EDGES]; LIMB_COUNT],
     /// R_i v_j: vertex positions relative to p_i, world axes.
     arm: [[Vector3<f64>; MAX_VERTICES]; LIMB_COUNT],
+}
+
+impl Geometry {
+    /// Compute the geometry of `contacts` (of shape `layout`) and write the values of A
+    /// (column order of [`Qp::build`]) into `a_nz` (already of the right length).
+    fn load(
+        &mut self,
+        contacts: &ContactSet,
+        layout: &Layout,
+        edges_local: &[Vector3<f64>; PYRAMID_EDGES],
+        a_nz: &mut [f64],
+    ) {
+        let mut center = Vector3::zeros();
+        let mut n_points = 0usize;
+        for (i, c) in contacts.iter().enumerate() {
+            self.key[i] = c.map(LimbGeom::of);
+            let Some(c) = c else { continue };
+            for k in 0..PYRAMID_EDGES {
+                self.edges[i][k] = c.rotation * edges_local[k];
+            }
+            for j in 0..c.n_vertices {
+                let v = c.vertices[j];
+                self.arm[i][j] = c.rotation * Vector3::new(v.x, v.y, 0.0);
+                center += c.position + self.arm[i][j];
+                n_points += 1;
+            }
+        }
+        center /= n_points.max(1) as f64;
+        let mut radius = 0.0f64;
+        let mut t = 0;
+        for (i, c) in contacts.iter().enumerate() {
+            let Some(c) = c else { continue };
+            for j in 0..c.n_vertices {
+                let lever = c.position + self.arm[i][j] - center;
+                radius = radius.max(lever.norm());
+                for e in &self.edges[i] {
+                    let m = lever.cross(e);
+                    for v in [e.x, e.y, e.z, m.x, m.y, m.z, e.x, e.y, e.z, -1.0] {
+                        a_nz[t] = v;
+                        t += 1;
+                    }
+                }
+            }
+        }
+        for v in &mut a_nz[t..t + layout.n_eq()] {
+            *v = -1.0;
+        }
+        self.center = center;
+        self.radius = radius + 1.0;
+    }
+}
+
+/// One built QP: a clarabel solver for one contact [`Shape`] and its in-place buffers.
+struct Qp {
+    shape: Shape,
+    layout: Layout,
+    geom: Geometry,
+    solver: DefaultSolver<f64>,
+    /// Values of A (updated in place on a geometry change; sparsity fixed by the shape).
+    a_nz: Vec<f64>,
     /// Right-hand side (updated in place each cycle).
     b: Vec<f64>,
     /// Values of P (updated in place each cycle; sparsity fixed).
     p_nz: Vec<f64>,
     /// Positions in `p_nz` of the upper triangle of the 6×6 residual block, column-major.
     p_rr: [usize; 21],
+    /// Value of the use counter when this QP was last used (LRU eviction).
+    last_used: u64,
+}
+
+impl Qp {
+    /// Build the QP of the (validated, non-empty) configuration `contacts`.
+    ///
+    /// x = [λ; r; d]; rows: 6 wrench rows G λ − r = w_d (moments about the vertex centroid),
+    /// 3 ratio rows per limb F_i λ − d_i = α_i ∘ f_d, then λ ≥ 0 (−λ + s = 0, s ∈ ℝ₊ⁿ).
+    fn build(
+        contacts: &ContactSet,
+        settings: &DistributionSettings,
+        edges_local: &[Vector3<f64>; PYRAMID_EDGES],
+    ) -> Result<Qp, QpStatus> {
+        let s = settings;
+        let shape = Shape::of(contacts);
+        let layout = Layout::of(shape);
+        if layout.n_lambda == 0 {
+            return Err(QpStatus::NoContact);
+        }
+        let (n_lambda, n_eq, n_x) = (layout.n_lambda, layout.n_eq(), layout.n_x());
+        let n_rows = n_eq + n_lambda;
+
+        // P: upper triangle, column by column: 2ε I, the 6×6 residual block, 2ρ I.
+        let mut p_col = Vec::with_capacity(n_x + 1);
+        let mut p_row = Vec::with_capacity(n_x + 21);
+        let mut p_val = Vec::with_capacity(n_x + 21);
+        let mut p_rr = [0usize; 21];
+        p_col.push(0);
+        for col in 0..n_lambda {
+            p_row.push(col);
+            p_val.push(2.0 * s.regularization);
+            p_col.push(p_row.len());
+        }
+        let mut t = 0;
+        for q in 0..6 {
+            for r in 0..=q {
+                p_rr[t] = p_row.len();
+                t += 1;
+                p_row.push(n_lambda + r);
+                p_val.push(if r == q {
+                    2.0 * s.wrench_weight[q] * s.wrench_weight[q]
+                } else {
+                    0.0
+                });
+            }
+            p_col.push(p_row.len());
+        }
+        for a in 0..3 * layout.n_active {
+            p_row.push(n_lambda + 6 + a);
+            p_val.push(2.0 * s.ratio_weight);
+            p_col.push(p_row.len());
+        }
+        let p = CscMatrix::new(n_x, n_x, p_col, p_row, p_val.clone());
+
+        // A = [G −I 0; F 0 −I; −I 0 0]: pattern from the shape, values from the geometry.
+        // Every λ column stores all 10 entries (structural zeros kept) so that any geometry
+        // of the same shape fits the same pattern (update_A).
+        let nnz = 10 * n_lambda + n_eq;
+        let mut a_col = Vec::with_capacity(n_x + 1);
+        let mut a_row = Vec::with_capacity(nnz);
+        a_col.push(0);
+        for (i, &m) in shape.0.iter().enumerate() {
+            let Some(l) = layout.active[i] else { continue };
+            for _ in 0..PYRAMID_EDGES * m {
+                let col = a_col.len() - 1;
+                a_row.extend(0..6);
+                a_row.extend(6 + 3 * l..9 + 3 * l);
+                a_row.push(n_eq + col);
+                a_col.push(a_row.len());
+            }
+        }
+        for r in 0..n_eq {
+            a_row.push(r);
+            a_col.push(a_row.len());
+        }
+        let mut a_nz = vec![0.0; nnz];
+        let mut geom = Geometry {
+            key: [None; LIMB_COUNT],
+            center: Vector3::zeros(),
+            radius: 0.0,
+            edges: [[Vector3::zeros(); PYRAMID_EDGES]; LIMB_COUNT],
+            arm: [[Vector3::zeros(); MAX_VERTICES]; LIMB_COUNT],
+        };
+        geom.load(contacts, &layout, edges_local, &mut a_nz);
+        let a = CscMatrix::new(n_rows, n_x, a_col, a_row, a_nz.clone());
+        let b = vec![0.0; n_rows];
+        let q = vec![0.0; n_x];
+        let cones = [
+            SupportedConeT::ZeroConeT(n_eq),
+            SupportedConeT::NonnegativeConeT(n_lambda),
+        ];
+        let settings = DefaultSettings::<f64> {
+            verbose: false,
+            presolve_enable: false,
+            input_sparse_dropzeros: false,
+            max_iter: s.max_iter,
+            iterative_refinement_enable: s.iterative_refinement,
+            ..DefaultSettings::default()
+        };
+        let solver =
+            DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|_| QpStatus::SetupFailed)?;
+        if !solver.is_data_update_allowed() {
+            return Err(QpStatus::SetupFailed);
+        }
+        Ok(Qp {
+            shape,
+            layout,
+            geom,
+            solver,
+            a_nz,
+            b,
+            p_nz: p_val,
+            p_rr,
+            last_used: 0,
+        })
+    }
+
+    /// Load a new geometry of the same shape into the solver (values of A only, no rebuild).
+    fn set_geometry(&mut self, contacts: &ContactSet, edges_local: &[Vector3<f64>; PYRAMID_EDGES]) -> bool {
+        self.geom
+            .load(contacts, &self.layout, edges_local, &mut self.a_nz);
+        self.solver.update_A(&self.a_nz).is_ok()
+    }
 }
 
 /// Optimization-based force distribution: built once, reused every control cycle.
 ///
-/// Owns the clarabel solver of the current contact configuration, its in-place update
-/// buffers and the last feasible result.
+/// Owns the clarabel solvers (up to [`MAX_CACHED_SOLVERS`], one per contact shape), their
+/// in-place update buffers and the last feasible result.
 ///
 /// `Clone` and serde (FMU state save/restore) carry the settings, the last feasible result,
-/// the vertex forces and the counters, but not the clarabel solver (which supports neither):
-/// a clone or a restored distributor rebuilds its solver at its first QP (counted in
+/// the vertex forces and the counters, but not the clarabel solvers (which support neither):
+/// a clone or a restored distributor rebuilds its solvers when it needs them (counted in
 /// [`Distributor::rebuilds`]); the results are the same.
 pub struct Distributor {
     settings: DistributionSettings,
@@ -537,19 +816,21 @@ pub struct Distributor {
     edges_local: [Vector3<f64>; PYRAMID_EDGES],
     /// Last validated contact geometry (skips re-validation while unchanged).
     validated: Option<[Option<LimbGeom>; LIMB_COUNT]>,
-    qp: Option<Qp>,
+    /// Solver cache, capacity [`MAX_CACHED_SOLVERS`] reserved up front.
+    cache: Vec<Qp>,
     vertex_forces: [[Vector3<f64>; MAX_VERTICES]; LIMB_COUNT],
     vertex_count: [usize; LIMB_COUNT],
     last_feasible: DistributionResult,
     last_failure: Option<QpStatus>,
     last_iterations: u32,
     rebuilds: u64,
+    geometry_updates: u64,
     qp_solves: u64,
     failures: u64,
 }
 
 impl Clone for Distributor {
-    /// Everything but the clarabel solver, which the clone rebuilds at its first QP.
+    /// Everything but the clarabel solvers, which the clone rebuilds when needed.
     fn clone(&self) -> Self {
         let mut d = Distributor::restore(self.snapshot());
         d.validated = self.validated;
@@ -575,10 +856,11 @@ impl std::fmt::Debug for Distributor {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Distributor")
             .field("settings", &self.settings)
-            .field("has_solver", &self.qp.is_some())
+            .field("cached_solvers", &self.cache.len())
             .field("last_feasible", &self.last_feasible)
             .field("last_failure", &self.last_failure)
             .field("rebuilds", &self.rebuilds)
+            .field("geometry_updates", &self.geometry_updates)
             .field("qp_solves", &self.qp_solves)
             .field("failures", &self.failures)
             .finish()
@@ -596,7 +878,7 @@ fn pyramid_edges(mu: f64) -> [Vector3<f64>; PYRAMID_EDGES] {
     ]
 }
 
-/// What `Clone` and serde keep of a [`Distributor`] (everything but the solver).
+/// What `Clone` and serde keep of a [`Distributor`] (everything but the solvers).
 #[derive(Clone, Copy, serde::Serialize, serde::Deserialize)]
 struct Snapshot {
     settings: DistributionSettings,
@@ -606,28 +888,27 @@ struct Snapshot {
     last_failure: Option<QpStatus>,
     last_iterations: u32,
     rebuilds: u64,
+    geometry_updates: u64,
     qp_solves: u64,
     failures: u64,
 }
 
 impl Distributor {
-    /// Build a distributor (no solver yet: it is built at the first QP of a configuration).
+    /// Build a distributor (no solver yet: one is built at the first QP of each contact shape).
     pub fn new(settings: DistributionSettings) -> Result<Self, DistributionError> {
         settings.validate()?;
-        Ok(Distributor {
+        Ok(Distributor::restore(Snapshot {
             settings,
-            edges_local: pyramid_edges(settings.friction),
-            validated: None,
-            qp: None,
+            last_feasible: DistributionResult::default(),
             vertex_forces: [[Vector3::zeros(); MAX_VERTICES]; LIMB_COUNT],
             vertex_count: [0; LIMB_COUNT],
-            last_feasible: DistributionResult::default(),
             last_failure: None,
             last_iterations: 0,
             rebuilds: 0,
+            geometry_updates: 0,
             qp_solves: 0,
             failures: 0,
-        })
+        }))
     }
 
     fn snapshot(&self) -> Snapshot {
@@ -639,24 +920,26 @@ impl Distributor {
             last_failure: self.last_failure,
             last_iterations: self.last_iterations,
             rebuilds: self.rebuilds,
+            geometry_updates: self.geometry_updates,
             qp_solves: self.qp_solves,
             failures: self.failures,
         }
     }
 
-    /// Restore from a snapshot whose settings are valid (no solver: rebuilt at the next QP).
+    /// Restore from a snapshot whose settings are valid (no solver: built when needed).
     fn restore(s: Snapshot) -> Self {
         Distributor {
             settings: s.settings,
             edges_local: pyramid_edges(s.settings.friction),
             validated: None,
-            qp: None,
+            cache: Vec::with_capacity(MAX_CACHED_SOLVERS),
             vertex_forces: s.vertex_forces,
             vertex_count: s.vertex_count.map(|n| n.min(MAX_VERTICES)),
             last_feasible: s.last_feasible,
             last_failure: s.last_failure,
             last_iterations: s.last_iterations,
             rebuilds: s.rebuilds,
+            geometry_updates: s.geometry_updates,
             qp_solves: s.qp_solves,
             failures: s.failures,
         }
@@ -667,27 +950,38 @@ impl Distributor {
         &self.settings
     }
 
-    /// Replace the settings (validated first; on error nothing changes). The solver is rebuilt
-    /// at the next QP if anything changed.
+    /// Replace the settings (validated first; on error nothing changes). All cached solvers
+    /// are dropped if anything changed (rebuilt at the next QP of each shape).
     pub fn set_settings(&mut self, settings: DistributionSettings) -> Result<(), DistributionError> {
         settings.validate()?;
         if settings != self.settings {
             self.settings = settings;
             self.edges_local = pyramid_edges(settings.friction);
-            self.qp = None;
+            self.cache.clear();
         }
         Ok(())
     }
 
     /// Change the friction coefficient μ (eq. 6), e.g. a tunable FMU parameter. Must be finite
-    /// and > 0; on error nothing changes. The solver is rebuilt at the next QP if μ changed.
+    /// and > 0; on error nothing changes. Solvers are rebuilt at the next QP if μ changed.
     pub fn set_friction(&mut self, friction: f64) -> Result<(), DistributionError> {
-        self.set_settings(DistributionSettings { friction, ..self.settings })
+        self.set_settings(DistributionSettings {
+            friction,
+            ..self.settings
+        })
     }
 
-    /// How many times a clarabel solver was built (once per contact configuration change).
+    /// How many clarabel solvers were built: once per contact shape (set of limbs in contact
+    /// and their vertex counts) while it stays in the cache, after a settings change, and
+    /// after a clarabel panic.
     pub fn rebuilds(&self) -> u64 {
         self.rebuilds
+    }
+
+    /// How many times a cached solver got a new contact geometry (positions, rotations or
+    /// polygons of the same shape) through clarabel's in-place `update_A` instead of a rebuild.
+    pub fn geometry_updates(&self) -> u64 {
+        self.geometry_updates
     }
 
     /// How many QPs were attempted (cheap-path cycles excluded).
@@ -717,7 +1011,7 @@ impl Distributor {
 
     /// World-frame forces f_ij at the contact vertices p_ij of `limb` (eq. 6), from the most
     /// recent [`QpStatus::Solved`] QP (the same order as the contact's `vertices`). Empty for a
-    /// limb not in contact in that QP, before the first QP, or after a cheap-path cycle.
+    /// limb not in contact in that QP and before the first QP.
     pub fn vertex_forces(&self, limb: usize) -> &[Vector3<f64>] {
         match self.vertex_forces.get(limb) {
             Some(v) => &v[..self.vertex_count[limb]],
@@ -735,8 +1029,9 @@ impl Distributor {
     ///    and the yaw moment beyond cop × f within what the friction slack surely produces
     ///    (constructive bound with the CoP's barycentric weights in a fan triangle). All pass
     ///    → `NotNeeded` and the α-split unchanged.
-    /// 3. Otherwise the QP of the module docs (solver reused while the configuration is
-    ///    unchanged) → `Solved`, or a failure status with the last feasible result.
+    /// 3. Otherwise the QP of the module docs → `Solved`, or a failure status with the last
+    ///    feasible result. The solver of the contact shape is reused (built only the first
+    ///    time the shape is met); a new geometry of the same shape is loaded with `update_A`.
     pub fn solve(
         &mut self,
         contacts: &ContactSet,
@@ -759,23 +1054,35 @@ impl Distributor {
             Some(c) => limb_feasible(c, w, mu),
             None => w.force == Vector3::zeros() && w.moment == Vector3::zeros(),
         });
-        if feasible {
+        if feasible && !self.settings.always_solve {
             let total = total_wrench(&split, &position);
             let zmp = zmp_on_plane(&total, z_ref).unwrap_or(rep);
-            let r = DistributionResult { status: QpStatus::NotNeeded, limbs: split, total, zmp, feasible_input: true };
+            let r = DistributionResult {
+                status: QpStatus::NotNeeded,
+                limbs: split,
+                total,
+                zmp,
+                feasible_input: true,
+            };
             self.last_feasible = r;
             return r;
         }
         if contacts.iter().all(|c| c.is_none()) {
             return self.fail(QpStatus::NoContact, false);
         }
-        self.solve_qp(contacts, desired, alpha, &position, rep, z_ref)
+        let mut r = self.solve_qp(contacts, desired, alpha, &position, rep, z_ref);
+        r.feasible_input = feasible;
+        r
     }
 
     fn fail(&mut self, status: QpStatus, feasible_input: bool) -> DistributionResult {
         self.failures += 1;
         self.last_failure = Some(status);
-        DistributionResult { status, feasible_input, ..self.last_feasible }
+        DistributionResult {
+            status,
+            feasible_input,
+            ..self.last_feasible
+        }
     }
 
     fn validate_input(
@@ -785,14 +1092,23 @@ impl Distributor {
         alpha: &[Vector3<f64>; LIMB_COUNT],
     ) -> Result<(), QpStatus> {
         if !desired.force.iter().all(|v| v.is_finite()) {
-            return Err(QpStatus::InvalidInput { limb: None, field: InputField::DesiredForce });
+            return Err(QpStatus::InvalidInput {
+                limb: None,
+                field: InputField::DesiredForce,
+            });
         }
         if !desired.moment.iter().all(|v| v.is_finite()) {
-            return Err(QpStatus::InvalidInput { limb: None, field: InputField::DesiredMoment });
+            return Err(QpStatus::InvalidInput {
+                limb: None,
+                field: InputField::DesiredMoment,
+            });
         }
         for (i, a) in alpha.iter().enumerate() {
             if !a.iter().all(|v| v.is_finite()) {
-                return Err(QpStatus::InvalidInput { limb: Some(i), field: InputField::Alpha });
+                return Err(QpStatus::InvalidInput {
+                    limb: Some(i),
+                    field: InputField::Alpha,
+                });
             }
         }
         if let Some(key) = &self.validated {
@@ -812,142 +1128,34 @@ impl Distributor {
         Ok(())
     }
 
-    /// Build the QP of configuration `contacts` (validated).
-    fn build(&self, contacts: &ContactSet) -> Result<Qp, QpStatus> {
-        let s = &self.settings;
-        let mut key = [None; LIMB_COUNT];
-        let mut offset = [0; LIMB_COUNT];
-        let mut active = [None; LIMB_COUNT];
-        let mut edges = [[Vector3::zeros(); PYRAMID_EDGES]; LIMB_COUNT];
-        let mut arm = [[Vector3::zeros(); MAX_VERTICES]; LIMB_COUNT];
-        let mut n_lambda = 0;
-        let mut n_active = 0;
-        let mut center = Vector3::zeros();
-        let mut n_points = 0usize;
-        for (i, c) in contacts.iter().enumerate() {
-            let Some(c) = c else { continue };
-            key[i] = Some(LimbGeom::of(c));
-            offset[i] = n_lambda;
-            active[i] = Some(n_active);
-            n_active += 1;
-            n_lambda += PYRAMID_EDGES * c.n_vertices;
-            for k in 0..PYRAMID_EDGES {
-                edges[i][k] = c.rotation * self.edges_local[k];
+    /// Index in the cache of a solver loaded with `contacts` (reused, updated or built).
+    fn prepare(&mut self, contacts: &ContactSet) -> Result<usize, QpStatus> {
+        let shape = Shape::of(contacts);
+        if let Some(i) = self.cache.iter().position(|q| q.shape == shape) {
+            if same_config(&self.cache[i].geom.key, contacts) {
+                return Ok(i);
             }
-            for j in 0..c.n_vertices {
-                let v = c.vertices[j];
-                arm[i][j] = c.rotation * Vector3::new(v.x, v.y, 0.0);
-                center += c.position + arm[i][j];
-                n_points += 1;
+            if self.cache[i].set_geometry(contacts, &self.edges_local) {
+                self.geometry_updates += 1;
+                return Ok(i);
             }
+            // clarabel refused the update: rebuild this shape.
+            self.cache.swap_remove(i);
         }
-        if n_points == 0 {
-            return Err(QpStatus::NoContact);
+        let qp = Qp::build(contacts, &self.settings, &self.edges_local)?;
+        self.rebuilds += 1;
+        if self.cache.len() < MAX_CACHED_SOLVERS {
+            self.cache.push(qp);
+            Ok(self.cache.len() - 1)
+        } else {
+            let lru = (0..self.cache.len())
+                .min_by_key(|&i| self.cache[i].last_used)
+                .unwrap_or(0);
+            self.cache[lru] = qp;
+            Ok(lru)
         }
-        center /= n_points as f64;
-        let mut radius = 0.0f64;
-        for (i, c) in contacts.iter().enumerate() {
-            if let Some(c) = c {
-                for j in 0..c.n_vertices {
-                    radius = radius.max((c.position + arm[i][j] - center).norm());
-                }
-            }
-        }
-        radius += 1.0;
-
-        let n_eq = 6 + 3 * n_active;
-        let n_x = n_lambda + n_eq; // λ, r (6), d (3 per limb)
-        let n_rows = n_eq + n_lambda;
-
-        // P: upper triangle, column by column.
-        let mut p_col = Vec::with_capacity(n_x + 1);
-        let mut p_row = Vec::with_capacity(n_x + 21);
-        let mut p_val = Vec::with_capacity(n_x + 21);
-        let mut p_rr = [0usize; 21];
-        p_col.push(0);
-        for col in 0..n_lambda {
-            p_row.push(col);
-            p_val.push(2.0 * s.regularization);
-            p_col.push(p_row.len());
-        }
-        let mut t = 0;
-        for q in 0..6 {
-            for r in 0..=q {
-                p_rr[t] = p_row.len();
-                t += 1;
-                p_row.push(n_lambda + r);
-                p_val.push(if r == q { 2.0 * s.wrench_weight[q] * s.wrench_weight[q] } else { 0.0 });
-            }
-            p_col.push(p_row.len());
-        }
-        for a in 0..3 * n_active {
-            p_row.push(n_lambda + 6 + a);
-            p_val.push(2.0 * s.ratio_weight);
-            p_col.push(p_row.len());
-        }
-        let p = CscMatrix::new(n_x, n_x, p_col, p_row, p_val.clone());
-
-        // A: [G −I 0; F 0 −I; −I 0 0] with G the wrench map of eq. 5-7 (moments about `center`).
-        let mut a_col = Vec::with_capacity(n_x + 1);
-        let mut a_row = Vec::with_capacity(10 * n_lambda + n_eq);
-        let mut a_val = Vec::with_capacity(10 * n_lambda + n_eq);
-        a_col.push(0);
-        for (i, c) in contacts.iter().enumerate() {
-            let (Some(c), Some(l)) = (c, active[i]) else { continue };
-            for j in 0..c.n_vertices {
-                let lever = c.position + arm[i][j] - center;
-                for e in &edges[i] {
-                    let m = lever.cross(e);
-                    for (r, v) in [e.x, e.y, e.z, m.x, m.y, m.z].into_iter().enumerate() {
-                        a_row.push(r);
-                        a_val.push(v);
-                    }
-                    for (r, v) in [e.x, e.y, e.z].into_iter().enumerate() {
-                        a_row.push(6 + 3 * l + r);
-                        a_val.push(v);
-                    }
-                    a_row.push(n_eq + a_col.len() - 1); // this λ's column index
-                    a_val.push(-1.0);
-                    a_col.push(a_row.len());
-                }
-            }
-        }
-        for r in 0..n_eq {
-            a_row.push(r);
-            a_val.push(-1.0);
-            a_col.push(a_row.len());
-        }
-        let a = CscMatrix::new(n_rows, n_x, a_col, a_row, a_val);
-        let b = vec![0.0; n_rows];
-        let q = vec![0.0; n_x];
-        let cones = [SupportedConeT::ZeroConeT(n_eq), SupportedConeT::NonnegativeConeT(n_lambda)];
-        let settings = DefaultSettings::<f64> {
-            verbose: false,
-            presolve_enable: false,
-            input_sparse_dropzeros: false,
-            max_iter: s.max_iter,
-            ..DefaultSettings::default()
-        };
-        // EXPERIMENT-BEGIN
-        let mut settings = settings;
-        let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
-        if let Some(v) = env("QP_IR") { settings.iterative_refinement_enable = v != 0.0; }
-        if let Some(v) = env("QP_IR_MAX") { settings.iterative_refinement_max_iter = v as u32; }
-        if let Some(v) = env("QP_IR_STOP") { settings.iterative_refinement_stop_ratio = v; }
-        if let Some(v) = env("QP_TOL") { settings.tol_gap_abs = v; settings.tol_gap_rel = v; settings.tol_feas = v; }
-        if let Some(v) = env("QP_KTR") { settings.tol_ktratio = v; }
-        if let Some(v) = env("QP_EQ") { settings.equilibrate_enable = v != 0.0; }
-        if let Some(v) = env("QP_SREG") { settings.static_regularization_constant = v; }
-        if let Some(v) = env("QP_IR_REL") { settings.iterative_refinement_reltol = v; settings.iterative_refinement_abstol = v; }
-        // EXPERIMENT-END
-        let solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|_| QpStatus::SetupFailed)?;
-        if !solver.is_data_update_allowed() {
-            return Err(QpStatus::SetupFailed);
-        }
-        Ok(Qp { key, solver, offset, active, n_active, n_lambda, center, radius, edges, arm, b, p_nz: p_val, p_rr })
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn solve_qp(
         &mut self,
         contacts: &ContactSet,
@@ -958,25 +1166,17 @@ impl Distributor {
         z_ref: f64,
     ) -> DistributionResult {
         self.qp_solves += 1;
-        let reuse = matches!(&self.qp, Some(qp) if same_config(&qp.key, contacts));
-        if !reuse {
-            self.qp = None;
-            match self.build(contacts) {
-                Ok(qp) => {
-                    self.qp = Some(qp);
-                    self.rebuilds += 1;
-                }
-                Err(status) => return self.fail(status, false),
-            }
-        }
-        let Some(qp) = self.qp.as_mut() else {
-            return self.fail(QpStatus::SetupFailed, false);
+        let idx = match self.prepare(contacts) {
+            Ok(i) => i,
+            Err(status) => return self.fail(status, false),
         };
         let s = &self.settings;
+        let qp = &mut self.cache[idx];
+        qp.last_used = self.qp_solves;
 
         // Right-hand side, normalised by the scale.
         let f_d = desired.force;
-        let n_c = desired.moment - qp.center.cross(&f_d);
+        let n_c = desired.moment - qp.geom.center.cross(&f_d);
         let mut scale = f_d.norm().max(n_c.norm());
         if !(scale > 0.0 && scale.is_finite()) {
             scale = 1.0;
@@ -987,7 +1187,7 @@ impl Distributor {
             qp.b[3 + r] = n_c[r] * inv;
         }
         for (i, a) in alpha.iter().enumerate() {
-            if let Some(l) = qp.active[i] {
+            if let Some(l) = qp.layout.active[i] {
                 for r in 0..3 {
                     qp.b[6 + 3 * l + r] = a[r] * f_d[r] * inv;
                 }
@@ -996,12 +1196,12 @@ impl Distributor {
 
         // Moment residual about the desired ZMP (clamped near the contacts): P block 2 Mᵀ W² M.
         let mut delta = match zmp_on_plane(desired, z_ref) {
-            Some(z) => z - qp.center,
-            None => rep - qp.center,
+            Some(z) => z - qp.geom.center,
+            None => rep - qp.geom.center,
         };
         let dn = delta.norm();
-        if dn > qp.radius {
-            delta *= qp.radius / dn;
+        if dn > qp.geom.radius {
+            delta *= qp.geom.radius / dn;
         }
         let mut m = Matrix6::<f64>::identity();
         m.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-delta.cross_matrix()));
@@ -1024,7 +1224,7 @@ impl Distributor {
         let solver = &mut qp.solver;
         let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| solver.solve()));
         if run.is_err() {
-            self.qp = None;
+            self.cache.swap_remove(idx);
             return self.fail(QpStatus::Panicked, false);
         }
         self.last_iterations = qp.solver.solution.iterations;
@@ -1033,7 +1233,7 @@ impl Distributor {
             return self.fail(QpStatus::Failed(status), false);
         }
         let x = &qp.solver.solution.x;
-        if x.len() < qp.n_lambda || !x[..qp.n_lambda].iter().all(|v| v.is_finite()) {
+        if x.len() < qp.layout.n_lambda || !x[..qp.layout.n_lambda].iter().all(|v| v.is_finite()) {
             return self.fail(QpStatus::NonFiniteSolution, false);
         }
 
@@ -1047,23 +1247,33 @@ impl Distributor {
             for j in 0..c.n_vertices {
                 let mut f = Vector3::zeros();
                 for k in 0..PYRAMID_EDGES {
-                    let lambda = x[qp.offset[i] + PYRAMID_EDGES * j + k].max(0.0) * scale;
-                    f += qp.edges[i][k] * lambda;
+                    let lambda = x[qp.layout.offset[i] + PYRAMID_EDGES * j + k].max(0.0) * scale;
+                    f += qp.geom.edges[i][k] * lambda;
                 }
                 vf[i][j] = f;
                 limbs[i].force += f;
-                limbs[i].moment += qp.arm[i][j].cross(&f);
+                limbs[i].moment += qp.geom.arm[i][j].cross(&f);
             }
         }
-        debug_assert_eq!(qp.n_active, contacts.iter().filter(|c| c.is_some()).count());
         let total = total_wrench(&limbs, position);
-        if !(total.force.iter().chain(total.moment.iter()).all(|v| v.is_finite())) {
+        if !(total
+            .force
+            .iter()
+            .chain(total.moment.iter())
+            .all(|v| v.is_finite()))
+        {
             return self.fail(QpStatus::NonFiniteSolution, false);
         }
         self.vertex_forces = vf;
         self.vertex_count = vc;
         let zmp = zmp_on_plane(&total, z_ref).unwrap_or(rep);
-        let r = DistributionResult { status: QpStatus::Solved, limbs, total, zmp, feasible_input: false };
+        let r = DistributionResult {
+            status: QpStatus::Solved,
+            limbs,
+            total,
+            zmp,
+            feasible_input: false,
+        };
         self.last_feasible = r;
         r
     }

@@ -11,7 +11,6 @@ pub mod limb;
 pub mod long_term;
 pub mod params;
 pub mod plan;
-pub mod qp_slot;
 pub mod ratio;
 pub mod short_term;
 pub mod swing;
@@ -252,8 +251,9 @@ pub struct Generator {
     swing_phase: [usize; LIMB_COUNT],
     limb_ref: [LimbRef; LIMB_COUNT],
     last_mod: Modification,
-    #[serde(skip)]
-    distributor: qp_slot::QpSlot,
+    /// Feasible-ZMP force distribution; its clarabel workspace is a cache that clones and
+    /// deserialisation drop (rebuilt at the next QP).
+    distributor: distribution::Distributor,
     /// Long-term solution on the current window (kept in step with `long`).
     lt: LongTermState,
     output: Output,
@@ -335,7 +335,13 @@ impl Generator {
         let d0 = node_dynamics(&params, &s0).map_err(|m| dyn_err(&plan, 0, 0.0, m))?;
         let long = LongTerm::new(params.preview_steps, params.dt, d0);
         let short = [ShortTermAxis::new(d0.u[0]), ShortTermAxis::new(d0.u[1])];
-        let distributor = qp_slot::QpSlot::with_friction(params.friction);
+        let settings = distribution::DistributionSettings { friction: params.friction, ..Default::default() };
+        // Params::validate has checked the friction coefficient, the only setting taken from it.
+        let distributor = distribution::Distributor::new(settings).map_err(|e| ParamError::OutOfRange {
+            field: "friction",
+            value: params.friction,
+            message: e.static_message(),
+        })?;
         let idle = Swing {
             anchor: LimbRef::default(),
             t0: 0.0,
@@ -437,6 +443,9 @@ impl Generator {
     pub fn set_params(&mut self, params: Params) -> Result<(), ParamError> {
         self.params.validate_change(&params)?;
         let sigma_changed = params.angular_momentum_rate != self.params.angular_momentum_rate;
+        if let Err(e) = self.distributor.set_friction(params.friction) {
+            return Err(ParamError::OutOfRange { field: "friction", value: params.friction, message: e.static_message() });
+        }
         self.params = params;
         for s in &mut self.short {
             s.invalidate_gain();
@@ -475,7 +484,12 @@ impl Generator {
 
     /// Plan sample at absolute time `t`, with the CoM height offset applied.
     fn sample(&self, t: f64, hint: &mut usize) -> PlanSample {
-        let mut s = self.timeline.sample(&self.plan, t - self.origin, hint);
+        let s = self.timeline.sample(&self.plan, t - self.origin, hint);
+        self.with_height_offset(s, t)
+    }
+
+    /// Add the online CoM-height offset (inputs, landings, replan blend) to a plan sample.
+    fn with_height_offset(&self, mut s: PlanSample, t: f64) -> PlanSample {
         let h = self.height.at(t);
         for k in 0..3 {
             s.com_z[k] += h[k];
@@ -735,7 +749,7 @@ impl Generator {
                 }
             }
         }
-        let mut set_duration = |g: &mut Self, k: usize, delta: f64| {
+        let set_duration = |g: &mut Self, k: usize, delta: f64| {
             if delta == 0.0 || k >= g.plan.phases.len() {
                 return;
             }
@@ -806,11 +820,8 @@ impl Generator {
         let j = self.current;
         // Sample as part of the current phase: at the instant a phase is due to end the
         // timing adjustment of the next cycle decides whether it does.
-        let mut s = self.timeline.sample_in_phase(&self.plan, j, t - self.origin);
-        let h = self.height.at(t);
-        for k in 0..3 {
-            s.com_z[k] += h[k];
-        }
+        let s = self.timeline.sample_in_phase(&self.plan, j, t - self.origin);
+        let s = self.with_height_offset(s, t);
         self.hint_now = j;
         let node = self.long.node(0);
         let mut o = Output {
@@ -844,8 +855,7 @@ impl Generator {
         let total = wrench::centroidal_wrench(p.mass, p.gravity, &o.com, &o.com_acc);
         let contacts: [Option<&plan::Contact>; LIMB_COUNT] =
             std::array::from_fn(|i| self.plan.phases[j].contacts[i].as_ref());
-        self.distributor.sync(p.friction);
-        let d = self.distributor.0.solve(&contacts, &total, &s.alpha);
+        let d = self.distributor.solve(&contacts, &total, &s.alpha);
         o.qp_status = d.status.code();
         o.feasible_zmp = d.zmp;
         for i in 0..LIMB_COUNT {

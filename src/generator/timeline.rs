@@ -183,15 +183,8 @@ impl Timeline {
     /// ratios, last height).
     pub fn sample(&self, plan: &Plan, t: f64, hint: &mut usize) -> PlanSample {
         let n = self.len().min(plan.phases.len());
-        let mut s = PlanSample {
-            phase: 0,
-            alpha: [Vector3::zeros(); LIMB_COUNT],
-            position: [Vector3::zeros(); LIMB_COUNT],
-            in_contact: [false; LIMB_COUNT],
-            com_z: [plan.initial_com_height, 0.0, 0.0],
-        };
         if n == 0 {
-            return s;
+            return self.sample_in_phase(plan, 0, t);
         }
         let j = self.phase_at(t, *hint).min(n - 1);
         *hint = j;

@@ -104,14 +104,21 @@ impl Fmu {
             unzip(&path, &dir);
             let so = dir.join("binaries/linux64/MultiContactCoM.so");
             // SAFETY: loading our own FMU binary; its initializers have no preconditions.
-            let lib = unsafe { libloading::Library::new(&so) }.unwrap_or_else(|e| panic!("load {}: {e}", so.display()));
+            let lib = unsafe { libloading::Library::new(&so) }
+                .unwrap_or_else(|e| panic!("load {}: {e}", so.display()));
             // SAFETY: the symbols have the FMI 2.0 signatures (checked at compile time in the FMU).
             let api = unsafe { Fmi2Binding::from_library(lib) }.expect("bind FMI functions");
-            let model_description =
-                std::fs::read_to_string(dir.join("modelDescription.xml")).expect("modelDescription.xml in the FMU");
+            let model_description = std::fs::read_to_string(dir.join("modelDescription.xml"))
+                .expect("modelDescription.xml in the FMU");
             let guid = guid_of(&model_description);
             let resources_uri = format!("file://{}", dir.join("resources").display());
-            Fmu { dir, api, guid, resources_uri, model_description }
+            Fmu {
+                dir,
+                api,
+                guid,
+                resources_uri,
+                model_description,
+            }
         })
     }
 }
@@ -149,11 +156,23 @@ unsafe extern "C" fn capture_logger(
     format: fmi2String,
     arg: *const c_char,
 ) {
-    let s = |p: *const c_char| if p.is_null() { String::from("<NULL>") } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
+    let s = |p: *const c_char| {
+        if p.is_null() {
+            String::from("<NULL>")
+        } else {
+            CStr::from_ptr(p).to_string_lossy().into_owned()
+        }
+    };
     let fmt = s(format);
     let format_ok = fmt == "%s";
     let message = if format_ok { s(arg) } else { fmt };
-    let entry = LogEntry { instance: s(instance), status, category: s(category), message, format_ok };
+    let entry = LogEntry {
+        instance: s(instance),
+        status,
+        category: s(category),
+        message,
+        format_ok,
+    };
     if let Some(cap) = env.cast::<Capture>().as_ref() {
         cap.entries.lock().unwrap().push(entry);
     }
@@ -161,8 +180,16 @@ unsafe extern "C" fn capture_logger(
 
 /// The capture logger as an `fmi2CallbackLogger`.
 pub fn logger() -> fmi2CallbackLogger {
-    type Fixed = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char);
-    type Variadic = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+    type Fixed = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        *const c_char,
+    );
+    type Variadic =
+        unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
     // SAFETY: see `capture_logger` (same calling convention for this call on x86-64 SysV).
     Some(unsafe { std::mem::transmute::<Fixed, Variadic>(capture_logger) })
 }
@@ -181,7 +208,10 @@ pub struct Slave {
 
 /// Value reference of the variable named `name`.
 pub fn vr(name: &str) -> u32 {
-    Table::get().by_name(name).unwrap_or_else(|| panic!("no variable `{name}`")).vr
+    Table::get()
+        .by_name(name)
+        .unwrap_or_else(|| panic!("no variable `{name}`"))
+        .vr
 }
 
 fn c(s: &str) -> CString {
@@ -191,8 +221,15 @@ fn c(s: &str) -> CString {
 impl Slave {
     /// Instantiate with the FMU's own GUID and resources.
     pub fn new(fmu: &'static Fmu, name: &str, logging_on: bool) -> Slave {
-        Slave::try_new(fmu, name, &fmu.guid, Some(&fmu.resources_uri), fmi2Type_fmi2CoSimulation, logging_on)
-            .unwrap_or_else(|(_, logs)| panic!("fmi2Instantiate failed: {logs:?}"))
+        Slave::try_new(
+            fmu,
+            name,
+            &fmu.guid,
+            Some(&fmu.resources_uri),
+            fmi2Type_fmi2CoSimulation,
+            logging_on,
+        )
+        .unwrap_or_else(|(_, logs)| panic!("fmi2Instantiate failed: {logs:?}"))
     }
 
     /// Instantiate with explicit arguments; `Err` carries what was logged.
@@ -230,7 +267,13 @@ impl Slave {
             let logs = capture.entries.lock().unwrap().clone();
             return Err((comp, logs));
         }
-        Ok(Slave { fmu, c: comp, capture, callbacks, time: 0.0 })
+        Ok(Slave {
+            fmu,
+            c: comp,
+            capture,
+            callbacks,
+            time: 0.0,
+        })
     }
 
     /// Everything logged so far.
@@ -246,7 +289,11 @@ impl Slave {
     /// The last error message logged (and clears the log).
     pub fn take_error(&self) -> Option<String> {
         let mut e = self.capture.entries.lock().unwrap();
-        let m = e.iter().rev().find(|x| x.status >= fmi2Status_fmi2Discard).map(|x| x.message.clone());
+        let m = e
+            .iter()
+            .rev()
+            .find(|x| x.status >= fmi2Status_fmi2Discard)
+            .map(|x| x.message.clone());
         e.clear();
         m
     }
@@ -295,7 +342,10 @@ impl Slave {
     /// `fmi2GetReal`.
     pub fn get_reals(&self, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
         let mut v = vec![0.0; vrs.len()];
-        let s = unsafe { self.api().fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
+        let s = unsafe {
+            self.api()
+                .fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr())
+        };
         (s, v)
     }
 
@@ -309,14 +359,20 @@ impl Slave {
     /// `fmi2GetInteger`.
     pub fn get_ints(&self, vrs: &[u32]) -> (fmi2Status, Vec<i32>) {
         let mut v = vec![0; vrs.len()];
-        let s = unsafe { self.api().fmi2GetInteger(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
+        let s = unsafe {
+            self.api()
+                .fmi2GetInteger(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr())
+        };
         (s, v)
     }
 
     /// `fmi2GetBoolean`.
     pub fn get_bools(&self, vrs: &[u32]) -> (fmi2Status, Vec<i32>) {
         let mut v = vec![0; vrs.len()];
-        let s = unsafe { self.api().fmi2GetBoolean(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
+        let s = unsafe {
+            self.api()
+                .fmi2GetBoolean(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr())
+        };
         (s, v)
     }
 
@@ -324,14 +380,21 @@ impl Slave {
     pub fn get_string(&self, vr: u32) -> (fmi2Status, String) {
         let mut p: fmi2String = std::ptr::null();
         let s = unsafe { self.api().fmi2GetString(self.c, &vr, 1, &mut p) };
-        let text = if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned() };
+        let text = if p.is_null() {
+            String::new()
+        } else {
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        };
         (s, text)
     }
 
     /// `fmi2SetReal`.
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> fmi2Status {
         assert_eq!(vrs.len(), values.len());
-        unsafe { self.api().fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+        unsafe {
+            self.api()
+                .fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        }
     }
 
     /// One Real by name.
@@ -376,9 +439,17 @@ impl Slave {
     /// Serialize a state (size query + serialize; panics unless OK).
     pub fn serialize(&mut self, state: fmi2FMUstate) -> Vec<u8> {
         let mut n = 0usize;
-        assert_eq!(unsafe { self.api().fmi2SerializedFMUstateSize(self.c, state, &mut n) }, OK, "{:?}", self.logs());
+        assert_eq!(
+            unsafe { self.api().fmi2SerializedFMUstateSize(self.c, state, &mut n) },
+            OK,
+            "{:?}",
+            self.logs()
+        );
         let mut buf = vec![0u8; n];
-        let s = unsafe { self.api().fmi2SerializeFMUstate(self.c, state, buf.as_mut_ptr().cast(), n) };
+        let s = unsafe {
+            self.api()
+                .fmi2SerializeFMUstate(self.c, state, buf.as_mut_ptr().cast(), n)
+        };
         assert_eq!(s, OK, "{:?}", self.logs());
         buf
     }
@@ -386,7 +457,10 @@ impl Slave {
     /// Deserialize into a new state.
     pub fn deserialize(&mut self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
         let mut st: fmi2FMUstate = std::ptr::null_mut();
-        let s = unsafe { self.api().fmi2DeSerializeFMUstate(self.c, bytes.as_ptr().cast(), bytes.len(), &mut st) };
+        let s = unsafe {
+            self.api()
+                .fmi2DeSerializeFMUstate(self.c, bytes.as_ptr().cast(), bytes.len(), &mut st)
+        };
         (s, st)
     }
 
@@ -403,8 +477,17 @@ impl Slave {
     /// Every output (except `computeTime`) as bits, in table order.
     pub fn snapshot(&self) -> Vec<u64> {
         let t = Table::get();
-        let outs: Vec<_> = t.variables().iter().filter(|v| is_compared_output(v.access, v.causality)).collect();
-        let pick = |ty| outs.iter().filter(|v| v.ty == ty).map(|v| v.vr).collect::<Vec<_>>();
+        let outs: Vec<_> = t
+            .variables()
+            .iter()
+            .filter(|v| is_compared_output(v.access, v.causality))
+            .collect();
+        let pick = |ty| {
+            outs.iter()
+                .filter(|v| v.ty == ty)
+                .map(|v| v.vr)
+                .collect::<Vec<_>>()
+        };
         let (s1, reals) = self.get_reals(&pick(VarType::Real));
         let (s2, ints) = self.get_ints(&pick(VarType::Integer));
         let (s3, bools) = self.get_bools(&pick(VarType::Boolean));
@@ -457,7 +540,11 @@ pub fn wrench_vrs() -> (Vec<u32>, Vec<u32>) {
 /// The same outputs as [`Slave::snapshot`], computed from a core [`Output`].
 pub fn core_snapshot(o: &Output) -> Vec<u64> {
     let t = Table::get();
-    let outs: Vec<_> = t.variables().iter().filter(|v| is_compared_output(v.access, v.causality)).collect();
+    let outs: Vec<_> = t
+        .variables()
+        .iter()
+        .filter(|v| is_compared_output(v.access, v.causality))
+        .collect();
     let real = |a: Access| -> f64 {
         let i = |k: u8| usize::from(k);
         match a {
@@ -493,9 +580,21 @@ pub fn core_snapshot(o: &Output) -> Vec<u64> {
         }
     };
     let mut out = Vec::with_capacity(outs.len());
-    out.extend(outs.iter().filter(|v| v.ty == VarType::Real).map(|v| real(v.access).to_bits()));
-    out.extend(outs.iter().filter(|v| v.ty == VarType::Integer).map(|v| int(v.access) as u32 as u64));
-    out.extend(outs.iter().filter(|v| v.ty == VarType::Boolean).map(|v| u64::from(boolean(v.access))));
+    out.extend(
+        outs.iter()
+            .filter(|v| v.ty == VarType::Real)
+            .map(|v| real(v.access).to_bits()),
+    );
+    out.extend(
+        outs.iter()
+            .filter(|v| v.ty == VarType::Integer)
+            .map(|v| int(v.access) as u32 as u64),
+    );
+    out.extend(
+        outs.iter()
+            .filter(|v| v.ty == VarType::Boolean)
+            .map(|v| u64::from(boolean(v.access))),
+    );
     out
 }
 

@@ -1,0 +1,151 @@
+//! `fmi2DoStep` (and the per-step `fmi2SetReal`/`fmi2GetReal`) do not heap-allocate after
+//! initialization beyond what the core's `Generator::step` itself does. The exported functions are called through the rlib so that a counting
+//! global allocator sees every allocation of the FMU glue and the core.
+
+use fmi_sys::fmi2::*;
+use multicontact_com::fmi::functions::*;
+use multicontact_com::fmi::model_description::guid_of_built_in;
+use multicontact_com::fmi::variables::{Causality, Table, VarType};
+use multicontact_com::generator::params::Params;
+use multicontact_com::generator::plan::Plan;
+use multicontact_com::generator::{Generator, StepInput};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::ffi::CString;
+
+struct Counting;
+
+std::thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    // Per thread, so tests running in parallel do not count each other's allocations.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.with(|a| a.set(a.get() + 1));
+        }
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.with(|a| a.set(a.get() + 1));
+        }
+        System.realloc(ptr, layout, new_size)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn counted<R>(f: impl FnOnce() -> R) -> (R, usize) {
+    let before = ALLOCATIONS.with(Cell::get);
+    COUNTING.with(|c| c.set(true));
+    let r = f();
+    COUNTING.with(|c| c.set(false));
+    (r, ALLOCATIONS.with(Cell::get) - before)
+}
+
+/// Allocations of `steps` communication steps through the C API, and of the same control
+/// cycles through the core's `Generator::step` with the same (zero) inputs.
+fn allocations(steps: usize, sensing: bool) -> (usize, usize) {
+    let t = Table::get();
+    let vrs = |c: Causality| -> Vec<u32> {
+        t.variables()
+            .iter()
+            .filter(|v| v.causality == c && v.ty == VarType::Real)
+            .map(|v| v.vr)
+            .collect()
+    };
+    let (inputs, outputs) = (vrs(Causality::Input), vrs(Causality::Output));
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    let name = CString::new("alloc").unwrap();
+    let guid = CString::new(guid_of_built_in()).unwrap();
+    let dt = 0.005;
+    let h_of = |k: usize| if k.is_multiple_of(10) { 4 } else { 1 };
+    let fmu_allocs = unsafe {
+        let c = fmi2Instantiate(
+            name.as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
+        let vr = t.variables().iter().find(|v| v.name == "contactSensing").unwrap().vr;
+        let flag: fmi2Boolean = sensing as fmi2Boolean;
+        assert_eq!(fmi2SetBoolean(c, &vr, 1, &flag), fmi2Status_fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status_fmi2OK);
+        let mut time = 0.0;
+        let mut out = vec![0.0; outputs.len()];
+        let input = vec![0.0; inputs.len()];
+        let mut statuses = Vec::with_capacity(3 * steps);
+        let (_, n) = counted(|| {
+            for k in 0..steps {
+                statuses.push(fmi2SetReal(c, inputs.as_ptr(), inputs.len(), input.as_ptr()));
+                // Mix one-cycle and multi-cycle communication steps.
+                let h = h_of(k) as f64 * dt;
+                statuses.push(fmi2DoStep(c, time, h, 1));
+                time += h;
+                statuses.push(fmi2GetReal(c, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()));
+            }
+        });
+        assert!(statuses.iter().all(|&s| s == fmi2Status_fmi2OK));
+        assert!(out.iter().all(|v| v.is_finite()));
+        fmi2FreeInstance(c);
+        n
+    };
+    let mut g = Generator::new(Params::default(), Plan::default_plan()).unwrap();
+    let input = StepInput {
+        contact_sensing: sensing,
+        ..StepInput::default()
+    };
+    let mut core_allocs = 0;
+    for k in 0..steps {
+        for _ in 0..h_of(k) {
+            let (_, n) = counted(|| {
+                g.step(&input).unwrap();
+            });
+            core_allocs += n;
+        }
+    }
+    (fmu_allocs, core_allocs)
+}
+
+#[test]
+fn fmi_layer_adds_no_allocations_to_the_core() {
+    // With contact sensing and no measured force every landing is missed and the QP runs
+    // often: the allocations inside clarabel's solve must be the core's, not the FMI layer's.
+    let (fmu, core) = allocations(1500, true);
+    assert!(core > 0, "this run is meant to exercise the QP");
+    assert_eq!(
+        fmu, core,
+        "fmi2SetReal/fmi2DoStep/fmi2GetReal allocate beyond the core's Generator::step"
+    );
+}
+
+/// Planned contact timing over the default plan never needs the QP (see tests/no_alloc.rs),
+/// so the whole call sequence must not allocate at all.
+#[test]
+fn do_step_does_not_allocate() {
+    let (fmu, core) = allocations(1500, false);
+    assert_eq!(
+        (fmu, core),
+        (0, 0),
+        "heap allocations during 1500 communication steps"
+    );
+}
