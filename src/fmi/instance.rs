@@ -881,6 +881,7 @@ impl Instance {
             Access::ComAcc(i) => o.com_acc[ax(i)],
             Access::Zmp(i) => o.zmp[ax(i)],
             Access::PlannedZmp(i) => o.planned_zmp[ax(i)],
+            Access::FeasibleZmp(i) => o.feasible_zmp[ax(i)],
             Access::Omega(i) => o.omega[ax(i)],
             Access::PhaseTimeLeft => o.phase_time_left,
             Access::TimingShift => o.timing_shift,

@@ -181,10 +181,12 @@ pub enum Access {
     ComVel(u8),
     /// Output: CoM acceleration \[m/s²\].
     ComAcc(u8),
-    /// Output: generated (feasible) ZMP \[m\].
+    /// Output: generated ZMP of the short-term trajectory \[m\].
     Zmp(u8),
     /// Output: planned ZMP \[m\].
     PlannedZmp(u8),
+    /// Output: feasible ZMP of the QP force distribution \[m\].
+    FeasibleZmp(u8),
     /// Output: ω per horizontal axis \[1/s\].
     Omega(u8),
     /// Output: current phase index.
@@ -841,8 +843,16 @@ pub fn build_variables() -> Vec<Variable> {
         "zmp",
         209,
         "m",
-        "Generated (feasible) ZMP of the short-term trajectory",
+        "Generated ZMP of the short-term trajectory (held over the next control cycle)",
         Access::Zmp,
+    );
+    vec3(
+        &mut b,
+        "feasibleZmp",
+        230,
+        "m",
+        "Feasible ZMP realisable by the current contacts (QP force distribution; equals zmp when no QP was needed)",
+        Access::FeasibleZmp,
     );
     vec3(
         &mut b,

@@ -553,6 +553,7 @@ pub fn core_snapshot(o: &Output) -> Vec<u64> {
             Access::ComAcc(k) => o.com_acc[i(k)],
             Access::Zmp(k) => o.zmp[i(k)],
             Access::PlannedZmp(k) => o.planned_zmp[i(k)],
+            Access::FeasibleZmp(k) => o.feasible_zmp[i(k)],
             Access::Omega(k) => o.omega[i(k)],
             Access::PhaseTimeLeft => o.phase_time_left,
             Access::TimingShift => o.timing_shift,
