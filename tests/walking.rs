@@ -240,3 +240,20 @@ fn quadruped_phases_use_the_40_60_and_20_30_split() {
         "trot phases seen: two-limb {two}, four-limb {four}"
     );
 }
+
+#[test]
+fn angular_momentum_rate_shifts_the_representative_point_as_eq_17() {
+    // u_x = Σα_z p_x − σ_y/(m(g + z̈)), u_y = Σα_z p_y + σ_x/(m(g + z̈)).
+    let sigma = [3.0, -5.0];
+    let base = Params::default();
+    let with = Params { angular_momentum_rate: sigma, ..Params::default() };
+    let mut a = Generator::new(base.clone(), Plan::default_plan()).unwrap();
+    let mut b = Generator::new(with, Plan::default_plan()).unwrap();
+    let input = StepInput::default();
+    for _ in 0..3000 {
+        let (oa, ob) = (*a.step(&input).unwrap(), *b.step(&input).unwrap());
+        let gz = base.mass * (base.gravity + oa.com_acc.z);
+        assert!((ob.planned_zmp.x - oa.planned_zmp.x + sigma[1] / gz).abs() < 1e-12, "t={}", oa.time);
+        assert!((ob.planned_zmp.y - oa.planned_zmp.y - sigma[0] / gz).abs() < 1e-12, "t={}", oa.time);
+    }
+}
