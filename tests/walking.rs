@@ -124,6 +124,11 @@ fn lowering_the_com_keeps_tracking_and_dynamics() {
         .iter()
         .fold((f64::MAX, f64::MIN), |(l, h), &w| (l.min(w), h.max(w)));
     assert!(hi - lo > 0.1, "ω should vary with height ({lo}..{hi})");
+    // ω² = (g + z̈)/(z − Σα p_z) (eq. 18) at every sample, with flat ground (p_z = 0).
+    for o in &out {
+        let w2 = (9.8 + o.com_acc.z) / o.com.z;
+        assert!((o.omega[0] * o.omega[0] - w2).abs() < 1e-9 * w2, "t={}: ω² {} vs {}", o.time, o.omega[0].powi(2), w2);
+    }
     for o in &moving {
         let e = (o.zmp.xy() - o.planned_zmp.xy()).norm();
         assert!(e < 0.01, "t={}: |ZMP − planned| {e}", o.time);

@@ -820,9 +820,12 @@ impl Generator {
         let j = self.current;
         // Sample as part of the current phase: at the instant a phase is due to end the
         // timing adjustment of the next cycle decides whether it does.
-        let s = self.timeline.sample_in_phase(&self.plan, j, t - self.origin);
-        let s = self.with_height_offset(s, t);
-        self.hint_now = j;
+        let mut s = self.timeline.sample_in_phase(&self.plan, j, t - self.origin);
+        // The height (right-continuous in z̈ at waypoints) as in window node 0, so that the
+        // outputs are consistent with the ω of eq. 18 used for this cycle.
+        let mut hint = self.hint_now;
+        s.com_z = self.sample(t, &mut hint).com_z;
+        self.hint_now = hint;
         let node = self.long.node(0);
         let mut o = Output {
             time: t,
