@@ -23,7 +23,7 @@
 //!
 //! Both sweeps use the same update (mix, then interval), so they run as four independent
 //! lanes (forward/backward × x/y) in one loop of F iterations, with no division except a
-//! renormalisation every [`RENORM`] iterations. Per-node coefficients (E, E², u(E−1), p, q, r)
+//! renormalisation every [`RENORM`] iterations. Per-node coefficients (E, u(E−1), q)
 //! are cached in a mirrored ring buffer: each cycle computes only the new front node
 //! (one `exp` per axis).
 
@@ -40,21 +40,16 @@ pub struct NodeDynamics {
     pub omega: [f64; 2],
 }
 
-/// Cached sweep coefficients of one node (see module doc).
+/// Cached sweep coefficients of one node (see module doc). Only what the sweeps read, so
+/// the window streams through the cache: p = 1 − q and r = p − q = 1 − 2q are derived.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Coef {
     /// E_k = e^{ω_k ΔT}.
     e: [f64; 2],
-    /// E_k².
-    e2: [f64; 2],
     /// u_k (E_k − 1).
     g: [f64; 2],
-    /// Mixing at this node from ω_{k−1} to ω_k: p = (1+r)/2.
-    p: [f64; 2],
-    /// q = (1−r)/2.
+    /// Mixing at this node from ω_{k−1} to ω_k: q = (1 − r)/2 with r = ω_{k−1}/ω_k.
     q: [f64; 2],
-    /// r = ω_{k−1}/ω_k.
-    r: [f64; 2],
 }
 
 /// Solution of one cycle: long-term state at node 0 and node 1 per axis.
@@ -130,12 +125,8 @@ impl LongTerm {
                 (d.omega[a] * self.dt).exp()
             };
             c.e[a] = e;
-            c.e2[a] = e * e;
             c.g[a] = d.u[a] * (e - 1.0);
-            let r = omega_prev[a] / d.omega[a];
-            c.r[a] = r;
-            c.p[a] = 0.5 * (1.0 + r);
-            c.q[a] = 0.5 * (1.0 - r);
+            c.q[a] = 0.5 * (1.0 - omega_prev[a] / d.omega[a]);
         }
         let ring = ring % self.n;
         self.nodes[ring] = d;
@@ -182,33 +173,26 @@ impl LongTerm {
             let cf = &w[it]; // forward: mix at node P+it, then interval P+it
             let mixb = &w[2 * f - it]; // backward: un-mix at node F−it ...
             let cb = &w[2 * f - it - 1]; // ... then interval F−1−it
-            let (pf, qf, rf) = if it == 0 {
-                ([1.0; 2], [0.0; 2], [1.0; 2])
-            } else {
-                (cf.p, cf.q, cf.r)
-            };
-            let (pb, qb) = if it == 0 {
-                ([1.0; 2], [0.0; 2])
-            } else {
-                (mixb.p, [-mixb.q[0], -mixb.q[1]])
-            };
-            let p = [pf[0], pf[1], pb[0], pb[1]];
-            let q = [qf[0], qf[1], qb[0], qb[1]];
-            let r = [rf[0], rf[1], 1.0, 1.0];
+            // The first iteration of each sweep starts at a boundary node: no mixing.
+            let (qf, qn) = if it == 0 { ([0.0; 2], [0.0; 2]) } else { (cf.q, mixb.q) };
+            // Forward lanes mix with (p, q) and rescale m by r; backward lanes un-mix with
+            // (p, −q) and keep m (module doc). p = 1 − q, r = 1 − 2q of the node.
+            let p = [1.0 - qf[0], 1.0 - qf[1], 1.0 - qn[0], 1.0 - qn[1]];
+            let q = [qf[0], qf[1], -qn[0], -qn[1]];
+            let r = [1.0 - 2.0 * qf[0], 1.0 - 2.0 * qf[1], 1.0, 1.0];
             let e = [cf.e[0], cf.e[1], cb.e[0], cb.e[1]];
-            let e2 = [cf.e2[0], cf.e2[1], cb.e2[0], cb.e2[1]];
             let g = [cf.g[0], cf.g[1], cb.g[0], cb.g[1]];
             for l in 0..4 {
+                let (p, q) = (p[l], q[l]);
                 // mix
-                let dm = d[l] * p[l] + nn[l] * q[l];
-                let nm = nn[l] * p[l] + d[l] * q[l];
+                let dm = d[l] * p + nn[l] * q;
+                let nm = nn[l] * p + d[l] * q;
                 let mm = m[l] * r[l];
                 // interval
                 let de = dm * e[l];
                 d[l] = de * e[l];
                 nn[l] = nm;
                 m[l] = mm * e[l] + g[l] * (nm + de);
-                let _ = e2[l];
             }
             if it % RENORM == RENORM - 1 {
                 for l in 0..4 {
@@ -222,7 +206,8 @@ impl LongTerm {
         // Forward lanes: final mix at node 0 into basis ω_0.
         let c0 = &w[f];
         for a in 0..2 {
-            let (p, q, r) = (c0.p[a], c0.q[a], c0.r[a]);
+            let q = c0.q[a];
+            let (p, r) = (1.0 - q, 1.0 - 2.0 * q);
             let dm = d[a] * p + nn[a] * q;
             let nm = nn[a] * p + d[a] * q;
             d[a] = dm;
