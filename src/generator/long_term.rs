@@ -117,18 +117,22 @@ impl LongTerm {
     }
 
     fn write(&mut self, ring: usize, d: NodeDynamics, omega_prev: [f64; 2]) {
+        let ring = ring % self.n;
+        // Re-writing a node with an unchanged ω (a refresh after a plan change) reuses its exp.
+        let (old, old_c) = (self.nodes[ring], self.coefs[ring]);
         let mut c = Coef::default();
         for a in 0..2 {
-            let e = if a == 1 && d.omega[1] == d.omega[0] {
+            let e = if d.omega[a].to_bits() == old.omega[a].to_bits() && old_c.e[a] != 0.0 {
+                old_c.e[a]
+            } else if a == 1 && d.omega[1] == d.omega[0] {
                 c.e[0]
             } else {
                 (d.omega[a] * self.dt).exp()
             };
-            c.e[a] = e;
+        c.e[a] = e;
             c.g[a] = d.u[a] * (e - 1.0);
             c.q[a] = 0.5 * (1.0 - omega_prev[a] / d.omega[a]);
         }
-        let ring = ring % self.n;
         self.nodes[ring] = d;
         self.nodes[ring + self.n] = d;
         self.coefs[ring] = c;
