@@ -639,17 +639,21 @@ impl Generator {
                 }
                 break;
             }
+            // A detection counts as the landing only inside the acceptable landing time
+            // [t_min, t_max] and after the limb was seen unloaded in this phase: the force of
+            // the lift-off (or a plant's transient at it) is not a landing.
+            let (t_min, _, t_max) = self.phase_limits(j);
+            let window = t >= t_min - EPS;
             for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
                 let c = &mut self.contact;
                 if !c.detected[i] {
                     c.unloaded_seen[i] = true;
-                } else if c.unloaded_seen[i] && !c.landed[i] {
+                } else if window && c.unloaded_seen[i] && !c.landed[i] {
                     c.landed[i] = true;
                     c.landing_pos[i] = self.limb_ref[i].position;
                 }
             }
             let all = (0..LIMB_COUNT).all(|i| !landing[i] || self.contact.landed[i]);
-            let (t_min, _, t_max) = self.phase_limits(j);
             if all {
                 let new_end = t.max(t_min);
                 if (new_end - end).abs() > EPS {

@@ -1,0 +1,235 @@
+"""Numbers and checks computed from a co-simulation result and its plan: phase timing and
+shifts, landings, the ZMP of the measured contact wrenches against the support polygon,
+friction pyramids, continuity."""
+
+import math
+from dataclasses import dataclass
+from itertools import pairwise
+
+import numpy as np
+
+from .plan import FMI, LIMBS
+
+G_LIMBS = [FMI[limb] for limb in LIMBS]
+FMI_NAMES = FMI
+
+
+def convex_hull(points):
+    """Convex hull (counter-clockwise, no repeated end point) of 2-D points."""
+    pts = sorted(set(map(tuple, points)))
+    if len(pts) <= 2:
+        return pts
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower, upper = [], []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return lower[:-1] + upper[:-1]
+
+
+def outside_distance(point, hull):
+    """Distance from ``point`` to the convex polygon ``hull`` (0 inside or on it)."""
+    x, y = point
+    n = len(hull)
+    if n == 0:
+        return math.inf
+    if n == 1:
+        return math.hypot(x - hull[0][0], y - hull[0][1])
+    inside = True
+    best = math.inf
+    for k in range(n):
+        (x0, y0), (x1, y1) = hull[k], hull[(k + 1) % n]
+        ex, ey = x1 - x0, y1 - y0
+        if n > 2 and ex * (y - y0) - ey * (x - x0) < 0:
+            inside = False
+        L2 = ex * ex + ey * ey
+        t = 0.0 if L2 == 0 else max(0.0, min(1.0, ((x - x0) * ex + (y - y0) * ey) / L2))
+        best = min(best, math.hypot(x - (x0 + t * ex), y - (y0 + t * ey)))
+    return 0.0 if (inside and n > 2) else best
+
+
+def polygon_world(center, vertices):
+    """Contact polygon of a limb at ``center`` (limb frame = world axes, no yaw in plans)."""
+    return [(center[0] + vx, center[1] + vy) for vx, vy in vertices]
+
+
+@dataclass
+class PhaseSpan:
+    phase: int
+    start: float
+    end: float
+
+    @property
+    def duration(self):
+        return self.end - self.start
+
+
+def phase_spans(res, t_from=None, t_to=None):
+    """Spans of the generator's ``phase`` output (times of the first sample in each phase;
+    durations are exact). A plan swap shows as a drop of the phase index."""
+    t = res.time
+    ph = res.gen("phase").astype(int)
+    m = np.ones(len(t), bool)
+    if t_from is not None:
+        m &= t >= t_from
+    if t_to is not None:
+        m &= t < t_to
+    idx = np.nonzero(m)[0]
+    spans = []
+    start = idx[0]
+    for k in idx[1:]:
+        if ph[k] != ph[start]:
+            spans.append(PhaseSpan(int(ph[start]), float(t[start]), float(t[k])))
+            start = k
+    spans.append(PhaseSpan(int(ph[start]), float(t[start]), float(t[idx[-1]])))
+    return spans
+
+
+def timing_shifts(res, plan, t_from=None, t_to=None):
+    """Actual minus nominal duration of every completed phase that ends with a landing:
+    list of (phase, limbs, shift [s])."""
+    spans = phase_spans(res, t_from, t_to)
+    landing = {}
+    for j, limb in plan.landings():
+        landing.setdefault(j, []).append(limb)
+    out = []
+    for s, nxt in pairwise(spans):
+        if nxt.phase == s.phase + 1 and s.phase in landing:
+            out.append((s.phase, landing[s.phase], s.duration - plan.phases[s.phase].duration))
+    return out
+
+
+@dataclass
+class Landing:
+    phase: int
+    limb: str
+    time: float  # when the phase after the landing began
+    detected: bool  # the generator's contactDetected was on when the phase ended
+    touching: bool  # the plant's limb touched the terrain then
+    position: tuple  # the plant's actual limb position then
+    planned: tuple  # the plan's contact position
+
+
+def landings(res, plan, t_from=None, t_to=None):
+    """Every landing of the plan that the run reached (in [t_from, t_to), the span of that
+    plan when plans were swapped), with what the plant and the generator saw at the phase
+    change."""
+    spans = phase_spans(res, t_from, t_to)
+    t = res.time
+    out = []
+    want = {}
+    for j, limb in plan.landings():
+        want.setdefault(j, []).append(limb)
+    for s, nxt in pairwise(spans):
+        if nxt.phase != s.phase + 1 or s.phase not in want:
+            continue
+        k = int(np.searchsorted(t, nxt.start))
+        for limb in want[s.phase]:
+            g = FMI[limb]
+            # row k: the cycle in which the generator switched phase (its contact flag) and
+            # the plant's state at that instant
+            out.append(Landing(
+                s.phase, limb, nxt.start,
+                bool(res.gen(f"{g}.contactDetected")[k] > 0.5),
+                bool(res.plant(f"{g}.touching")[k] > 0.5),
+                tuple(res.plant(f"{g}.position.{a}")[k] for a in "xyz"),
+                plan.phases[s.phase + 1].contacts[limb].position,
+            ))
+    return out
+
+
+def wrench_zmp(res, k, limbs=None):
+    """ZMP of the plant's measured contact wrenches at row k on the plane z = generator
+    zmp.z; (x, y, total normal force). Moments are about the limb reference positions."""
+    zp = res.gen("zmp.z")[k]
+    fz_sum = mx = my = 0.0
+    for g in limbs or G_LIMBS:
+        fx, fy, fz = (res.plant(f"{g}.force.{a}")[k] for a in "xyz")
+        nx, ny = res.plant(f"{g}.moment.x")[k], res.plant(f"{g}.moment.y")[k]
+        px, py, pz = (res.gen(f"{g}.position.{a}")[k] for a in "xyz")
+        fz_sum += fz
+        mx += px * fz - (pz - zp) * fx - ny
+        my += py * fz - (pz - zp) * fy + nx
+    if fz_sum <= 0.0:
+        return (math.nan, math.nan, fz_sum)
+    return (mx / fz_sum, my / fz_sum, fz_sum)
+
+
+@dataclass
+class ZmpCheck:
+    max_outside: float  # largest distance of the wrench ZMP outside the support polygon [m]
+    worst_time: float
+    max_cop_outside: float  # largest distance of a limb's CoP outside its own polygon [m]
+    max_generated_outside: float  # the generator's zmp output outside the polygon [m]
+    max_feasible_vs_generated: float  # |wrench ZMP - generated ZMP| [m]
+    max_generated_vs_planned: float  # |zmp - plannedZmp| [m]
+    cycles: int
+    airborne: int  # rows with no normal force at all
+
+
+def zmp_check(res, plan_vertices, k_from=1):
+    """Check the ZMP of the measured wrenches every row (from ``k_from``: row 0 is the
+    initial exchange) against the convex hull of the contact polygons of the limbs that
+    carry a normal force, at the generator's limb positions."""
+    n = len(res)
+    worst = (0.0, 0.0)
+    cop_worst = gen_worst = fvg = gvp = 0.0
+    airborne = 0
+    for k in range(k_from, n):
+        pts = []
+        loaded = []
+        for limb, g in zip(LIMBS, G_LIMBS, strict=True):
+            fz = res.plant(f"{g}.force.z")[k]
+            if fz > 0.0:
+                c = (res.gen(f"{g}.position.x")[k], res.gen(f"{g}.position.y")[k])
+                poly = polygon_world(c, plan_vertices[limb])
+                pts += poly
+                loaded.append(g)
+                cop = (c[0] - res.plant(f"{g}.moment.y")[k] / fz, c[1] + res.plant(f"{g}.moment.x")[k] / fz)
+                cop_worst = max(cop_worst, outside_distance(cop, convex_hull(poly)))
+        if not loaded:
+            airborne += 1
+            continue
+        hull = convex_hull(pts)
+        zx, zy, _ = wrench_zmp(res, k, loaded)
+        d = outside_distance((zx, zy), hull)
+        if d > worst[0]:
+            worst = (d, float(res.time[k]))
+        gz = (res.gen("zmp.x")[k], res.gen("zmp.y")[k])
+        gen_worst = max(gen_worst, outside_distance(gz, hull))
+        fvg = max(fvg, math.hypot(zx - gz[0], zy - gz[1]))
+        gvp = max(gvp, math.hypot(gz[0] - res.gen("plannedZmp.x")[k], gz[1] - res.gen("plannedZmp.y")[k]))
+    return ZmpCheck(worst[0], worst[1], cop_worst, gen_worst, fvg, gvp, n - k_from, airborne)
+
+
+def friction_excess(res, mu, k_from=1):
+    """Largest max(|f_x|, |f_y|) - mu f_z over limbs with f_z > 0 (<= 0: inside the
+    pyramids), and the number of loaded limb-samples."""
+    worst = -math.inf
+    count = 0
+    for g in G_LIMBS:
+        fz = res.plant(f"{g}.force.z")[k_from:]
+        fx = np.abs(res.plant(f"{g}.force.x")[k_from:])
+        fy = np.abs(res.plant(f"{g}.force.y")[k_from:])
+        m = fz > 0
+        count += int(m.sum())
+        if m.any():
+            worst = max(worst, float(np.max(np.maximum(fx[m], fy[m]) - mu * fz[m])))
+    return worst, count
+
+
+def max_step_change(res, names, k_from=1):
+    """Largest |x(k+1) - x(k)| over the named columns (continuity)."""
+    return max(float(np.max(np.abs(np.diff(res[n][k_from:])))) for n in names)
+
+
+def nan_columns(res):
+    return [n for n in res.names() if not np.all(np.isfinite(res[n]))]

@@ -1,0 +1,76 @@
+"""One summary of a run against the scenario-2 criteria (used by the sweep and the main
+job): contacts, timing shifts, goal, NaN, ZMP feasibility, friction."""
+
+import math
+
+import numpy as np
+
+from . import analysis
+
+MARGIN = 0.2  # the generator's timingMargin [s]
+GOAL_TOLERANCE = 0.05  # [m]
+ZMP_TOLERANCE = 1e-6  # [m]
+
+
+def goal_error(plan, res):
+    """Distance of the plant's final CoM from the goal: the midpoint of the final contacts
+    (ratio-weighted) at the last CoM height waypoint above the feet's terrain height."""
+    last = plan.phases[-1]
+    w = []
+    pts = []
+    for c in last.contacts.values():
+        r = c.ratio if isinstance(c.ratio, (int, float)) else c.ratio[2]
+        w.append(float(r))
+        pts.append(c.position)
+    w = np.array(w) / sum(w)
+    xy = np.sum([wi * np.array(p[:2]) for wi, p in zip(w, pts, strict=True)], axis=0)
+    ground = sum(wi * res.plant(f"{analysis.FMI_NAMES[limb]}.position.z")[-1]
+                 for wi, limb in zip(w, last.contacts, strict=True))
+    heights = [p.com_height for p in plan.phases if p.com_height is not None]
+    z = (heights[-1] if heights else plan.initial_com_height) + ground
+    com = np.array([res.plant(f"com.{a}")[-1] for a in "xyz"])
+    return float(np.linalg.norm(com - np.array([xy[0], xy[1], z])))
+
+
+def summarize(plan, res, mu=0.7):
+    lands = analysis.landings(res, plan)
+    planned = plan.landings()
+    made = sum(1 for x in lands if x.touching and x.detected)
+    shifts = analysis.timing_shifts(res, plan)
+    z = analysis.zmp_check(res, plan.vertices)
+    friction, _ = analysis.friction_excess(res, mu)
+    nan = analysis.nan_columns(res)
+    s = {
+        "contacts_planned": len(planned),
+        "contacts_made": made,
+        "missed": int(res.gen("missedContacts")[-1]),
+        "final_phase_reached": int(res.gen("phase")[-1]) == len(plan.phases) - 1,
+        "shifts": [sh for _, _, sh in shifts],
+        "max_abs_shift": max((abs(sh) for _, _, sh in shifts), default=0.0),
+        "total_shift": float(res.gen("timingShift")[-1]),
+        "goal_error": goal_error(plan, res),
+        "nan_columns": nan,
+        "zmp_max_outside": z.max_outside,
+        "cop_max_outside": z.max_cop_outside,
+        "generated_zmp_max_outside": z.max_generated_outside,
+        "feasible_vs_generated_zmp": z.max_feasible_vs_generated,
+        "generated_vs_planned_zmp": z.max_generated_vs_planned,
+        "friction_excess": friction,
+        "slips": int(res.plant("slips")[-1]),
+        "qp_failures": int(np.sum(res.gen("qpStatus") >= 2)),
+        "landing_heights": [x.position[2] for x in lands],
+    }
+    s["success"] = (
+        s["contacts_made"] == s["contacts_planned"]
+        and s["missed"] == 0
+        and s["final_phase_reached"]
+        and s["max_abs_shift"] <= MARGIN + 1e-9
+        and s["goal_error"] < GOAL_TOLERANCE
+        and not nan
+        and z.max_outside <= ZMP_TOLERANCE
+        and z.max_cop_outside <= ZMP_TOLERANCE
+        and friction <= 1e-9
+        and s["qp_failures"] == 0
+        and math.isfinite(s["goal_error"])
+    )
+    return s

@@ -1,0 +1,93 @@
+"""Scenario 2 (paper §IV-B): the default plan (biped walk, waist lowered 0.2 m, quadruped
+trot, back to biped) on seeded random 1 cm blocks, closed loop through fmpy."""
+
+import math
+
+import numpy as np
+import pytest
+from mcc_cosim import analysis
+from mcc_cosim.model import Fmu
+
+
+@pytest.fixture(scope="module")
+def run(uneven_run):
+    sc, res = uneven_run
+    return sc, sc.plan(), res
+
+
+def test_every_planned_contact_is_made_and_none_missed(run):
+    _, plan, res = run
+    lands = analysis.landings(res, plan)
+    assert [(x.phase, x.limb) for x in lands] == plan.landings()
+    for x in lands:
+        assert x.touching and x.detected, x
+        assert math.hypot(x.position[0] - x.planned[0], x.position[1] - x.planned[1]) < 1e-9, x
+    assert res.gen("missedContacts")[-1] == 0
+    assert int(res.gen("phase")[-1]) == len(plan.phases) - 1
+
+
+def test_the_blocks_make_the_timing_move(run):
+    """A phase ends when its last landing limb touches: 1 cm early (0.05 s at 0.2 m/s) when
+    every landing limb meets a block, on time when one meets the floor; plus the
+    <= 4-step detection delay. The terrain, not a script, drives the timing."""
+    _, plan, res = run
+    lands = {(x.phase, x.limb): x for x in analysis.landings(res, plan)}
+    shifts = analysis.timing_shifts(res, plan)
+    assert len(shifts) == len({j for j, _ in plan.landings()})
+    kinds = {"block": 0, "floor": 0}
+    for j, limbs, s in shifts:
+        heights = [lands[(j, lb)].position[2] for lb in limbs]
+        assert all(h == pytest.approx(0.0, abs=1e-12) or h == pytest.approx(0.01, abs=1e-12) for h in heights)
+        if min(heights) > 0.005:
+            kinds["block"] += 1
+            assert -0.05 - 1e-9 <= s <= -0.05 + 4 * 0.005 + 1e-9, (j, limbs, s)
+        else:
+            kinds["floor"] += 1
+            assert -1e-9 <= s <= 4 * 0.005 + 1e-9, (j, limbs, s)
+    assert kinds["block"] > 0 and kinds["floor"] > 0, kinds
+
+
+def test_timing_shifts_within_the_margin(run):
+    _, plan, res = run
+    for j, limbs, s in analysis.timing_shifts(res, plan):
+        assert -0.2 - 1e-9 <= s <= 0.2 + 1e-9, (j, limbs, s)
+
+
+def test_final_com_reaches_the_goal(run):
+    _, plan, res = run
+    last = plan.phases[-1]
+    feet = [c.position for c in last.contacts.values()]
+    goal_xy = np.mean([p[:2] for p in feet], axis=0)
+    # the generator corrects the CoM height by the landing heights (ratio 0.5 / 0.5)
+    ground = np.mean([res.plant(f"{g}.position.z")[-1] for g in ("leftFoot", "rightFoot")])
+    height = [p.com_height for p in plan.phases if p.com_height is not None][-1]
+    goal = np.array([goal_xy[0], goal_xy[1], height + ground])
+    com = np.array([res.plant(f"com.{a}")[-1] for a in "xyz"])
+    assert np.linalg.norm(com - goal) < 0.05, (com, goal)
+
+
+def test_no_nan_and_the_qp_never_fails(run):
+    _, _, res = run
+    assert analysis.nan_columns(res) == []
+    assert np.all(res.gen("qpStatus") < 2)
+
+
+def test_zmp_feasible_every_cycle(run):
+    _, plan, res = run
+    z = analysis.zmp_check(res, plan.vertices)
+    assert z.airborne == 0
+    assert z.max_outside <= 1e-6, z
+    assert z.max_cop_outside <= 1e-6, z
+
+
+def test_forces_inside_the_friction_pyramids(run, generator_fmu):
+    _, _, res = run
+    fmu = Fmu(generator_fmu)
+    try:
+        mu = float(fmu.var("friction").start)
+    finally:
+        fmu.cleanup()
+    excess, loaded = analysis.friction_excess(res, mu)
+    assert loaded > len(res)  # at least one loaded limb per cycle
+    assert excess <= 1e-9, excess
+    assert res.plant("slips")[-1] == 0
