@@ -996,11 +996,11 @@ mod tests {
     #[test]
     fn table_is_well_formed() {
         let t = Table::from_variables(build_variables()).expect("table");
-        // 17 parameters, 30 inputs, 23 scalar outputs + 4 limbs x 17.
+        // 17 parameters, 30 inputs, 26 scalar outputs + 4 limbs x 17.
         let count = |c| t.variables().iter().filter(|v| v.causality == c).count();
         assert_eq!(count(Causality::Parameter), 17);
         assert_eq!(count(Causality::Input), 30);
-        assert_eq!(count(Causality::Output), 23 + 4 * 17);
+        assert_eq!(count(Causality::Output), 26 + 4 * 17);
         for v in t.variables() {
             assert_eq!(t.by_vr(v.vr).map(|x| &x.name), Some(&v.name));
             assert_eq!(t.by_access(v.access).map(|x| x.vr), Some(v.vr), "{}", v.name);
