@@ -1,0 +1,173 @@
+//! Benchmarks of issues 3 and 4: control cycles with contact sensing and timing adjustment,
+//! the feasible-ZMP QP with 2 and 4 limbs, and `fmi2DoStep` through the C API against the
+//! core `Generator::step`.
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use multicontact_com::generator::distribution::{DistributionSettings, Distributor};
+use multicontact_com::generator::params::Params;
+use multicontact_com::generator::plan::{Contact, Plan};
+use multicontact_com::generator::wrench::{centroidal_wrench, Wrench};
+use multicontact_com::generator::{Generator, StepInput};
+use nalgebra::{Vector2, Vector3};
+use std::hint::black_box;
+use std::time::Duration;
+
+#[path = "../tests/fmu_support/mod.rs"]
+#[allow(dead_code, unused_imports, missing_docs)]
+mod fmu_support;
+
+/// Input of an ideal sensor: the planned contacts report 200 N, landing limbs from the
+/// nominal landing time on (the landing limb is known from the output's contact flags of
+/// the next phase only through the generator, so report it when its reference is down).
+fn sensed(g: &Generator) -> StepInput {
+    let o = g.output();
+    let mut input = StepInput { contact_sensing: true, ..StepInput::default() };
+    for i in 0..4 {
+        let l = &o.limbs[i];
+        let down = l.in_contact || (l.position.z <= 1e-9 && l.velocity.z < 0.0);
+        input.wrench[i].force.z = if down { 200.0 } else { 0.0 };
+    }
+    input
+}
+
+fn timing(c: &mut Criterion) {
+    let mut group = c.benchmark_group("timing");
+    group.measurement_time(Duration::from_secs(4)).sample_size(40);
+    // A typical cycle with sensing, timing adjustment and swing references (no QP, no
+    // timeline change): warmed-up walk, clone restarted before the plan ends.
+    let mut g0 = Generator::new(Params::default(), Plan::default_plan()).unwrap();
+    for _ in 0..400 {
+        let i = sensed(&g0);
+        g0.step(&i).unwrap();
+    }
+    let mut g = g0.clone();
+    group.bench_function("sensing_cycle", |b| {
+        b.iter(|| {
+            if g.time() > 20.0 {
+                g = g0.clone();
+            }
+            let i = sensed(&g);
+            black_box(g.step(&i).unwrap().com.x)
+        })
+    });
+    // A cycle in which the timeline changes (a late contact: the phase is extended by ΔT and
+    // every future window node is recomputed).
+    let mut late = Generator::new(Params::default(), Plan::default_plan()).unwrap();
+    let mut input = StepInput { contact_sensing: true, ..StepInput::default() };
+    loop {
+        let o = *late.output();
+        for i in 0..4 {
+            input.wrench[i].force.z = if o.limbs[i].in_contact { 200.0 } else { 0.0 };
+        }
+        let mut probe = late.clone();
+        let shifted = probe.step(&input).unwrap().timing_shift != o.timing_shift;
+        if shifted && probe.output().qp_status == 0 {
+            break;
+        }
+        late.step(&input).unwrap();
+    }
+    group.bench_function("timeline_change_cycle", |b| {
+        b.iter_batched(|| late.clone(), |mut g| black_box(g.step(&input).unwrap().com.x), BatchSize::SmallInput)
+    });
+    group.finish();
+}
+
+fn sole(x: f64, y: f64, ratio: f64) -> Contact {
+    let v = [[0.12, 0.07], [-0.12, 0.07], [-0.12, -0.07], [0.12, -0.07]].map(|[a, b]| Vector2::new(a, b));
+    Contact::new(Vector3::new(x, y, 0.0), Vector3::z(), &v, Vector3::repeat(ratio)).unwrap()
+}
+
+fn qp(c: &mut Criterion) {
+    let mut group = c.benchmark_group("qp");
+    group.measurement_time(Duration::from_secs(4)).sample_size(30);
+    let (m, g) = (65.0, 9.8);
+    // Desired CoM acceleration pushing the ZMP 6 cm beyond the toes: infeasible, so every
+    // call runs the QP (re-using the solver, only the right-hand side changes).
+    let cases: [(&str, Vec<Contact>); 2] = [
+        ("2_limbs", vec![sole(0.0, 0.1, 0.5), sole(0.0, -0.1, 0.5)]),
+        ("4_limbs_4_vertices", vec![sole(0.0, 0.1, 0.3), sole(0.0, -0.1, 0.3), sole(0.45, 0.25, 0.2), sole(0.45, -0.25, 0.2)]),
+    ];
+    for (name, contacts) in cases {
+        let mut d = Distributor::new(DistributionSettings::default()).unwrap();
+        let set: [Option<&Contact>; 4] = std::array::from_fn(|i| contacts.get(i));
+        let alpha: [Vector3<f64>; 4] = std::array::from_fn(|i| contacts.get(i).map_or(Vector3::zeros(), |c| c.ratio));
+        let mut k = 0u32;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                k = k.wrapping_add(1);
+                let acc = Vector3::new(-0.6 * g / 0.8 - 0.01 * (k % 7) as f64, 0.1, 0.0);
+                let com = Vector3::new(0.25, 0.0, 0.8);
+                let w: Wrench = centroidal_wrench(m, g, &com, &acc);
+                let r = d.solve(&set, &w, &alpha);
+                assert_eq!(r.status.code(), 1, "the QP must run and solve");
+                black_box(r.zmp.x)
+            })
+        });
+    }
+    group.finish();
+}
+
+fn fmu(c: &mut Criterion) {
+    use fmu_support::{vr, Fmu, Slave};
+    let mut group = c.benchmark_group("fmi");
+    group.measurement_time(Duration::from_secs(4)).sample_size(40);
+    let fmu = Fmu::get();
+    let new_slave = || {
+        let mut s = Slave::new(fmu, "bench", false);
+        s.setup(0.0);
+        s.enter_init();
+        s.set_bool("contactSensing", false);
+        s.exit_init();
+        s
+    };
+    // One control cycle through fmi2DoStep vs the core step on the same (planned) inputs.
+    let mut s = new_slave();
+    let mut t = 0.0;
+    group.bench_function("do_step_one_cycle", |b| {
+        b.iter(|| {
+            if t > 20.0 {
+                s = new_slave();
+                t = 0.0;
+            }
+            black_box(s.do_step_at(t, 0.005));
+            t += 0.005;
+        })
+    });
+    let mut g = Generator::new(Params::default(), Plan::default_plan()).unwrap();
+    let input = StepInput::default();
+    group.bench_function("core_step_one_cycle", |b| {
+        b.iter(|| {
+            if g.time() > 20.0 {
+                g = Generator::new(Params::default(), Plan::default_plan()).unwrap();
+            }
+            black_box(g.step(&input).unwrap().com.x)
+        })
+    });
+    // A 60 s walk (the 28.85 s default plan, then standing) at 5 ms communication steps,
+    // setting the 24 wrench inputs and reading 6 outputs every step as a master would.
+    let ins: Vec<u32> = ["leftFoot", "rightFoot", "leftHand", "rightHand"]
+        .iter()
+        .flat_map(|l| ["force", "moment"].map(move |p| (l, p)))
+        .flat_map(|(l, p)| ["x", "y", "z"].map(move |a| vr(&format!("{l}.measured.{p}.{a}"))))
+        .collect();
+    let outs: Vec<u32> = ["com.x", "com.y", "com.z", "zmp.x", "zmp.y", "feasibleZmp.x"].iter().map(|n| vr(n)).collect();
+    let zeros = vec![0.0; ins.len()];
+    group.sample_size(10).measurement_time(Duration::from_secs(15));
+    group.bench_function("walk_60s", |b| {
+        b.iter_batched(
+            new_slave,
+            |mut s| {
+                for k in 0..12_000 {
+                    s.set_reals(&ins, &zeros);
+                    s.do_step_at(k as f64 * 0.005, 0.005);
+                    black_box(s.get_reals(&outs));
+                }
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    group.finish();
+}
+
+criterion_group!(benches, timing, qp, fmu);
+criterion_main!(benches);
