@@ -5,7 +5,8 @@
 //! Groups (criterion ids `cycle/<method>/<F>`):
 //! * `generator`: one full `Generator::step` of the crate (plan sample at the window front,
 //!   long-term trajectory of both axes, short-term tracking of both axes, CoM height, limb
-//!   wrenches with the feasibility check) on the bundled walk (`Plan::default_plan`).
+//!   wrenches with the feasibility check, and the feasible-ZMP QP in the cycles where that
+//!   check fails) on the bundled walk (`Plan::default_plan`).
 //! * `long_term`: the core of the cycle alone, `LongTerm::push` + `LongTerm::solve` (both axes).
 //! * `product_form`: the paper's straightforward eq. 19-22 with cached A_k (both axes),
 //!   `benches/baselines/product_form.rs`.
@@ -15,6 +16,9 @@
 //!   (`benches/baselines/mpc_clarabel.rs`); F = 640 only if one cycle takes < 2 s.
 //!
 //! The baselines are checked for correctness by `tests/baselines.rs`.
+
+// The numeric kernels index several parallel fixed-size arrays with one loop variable.
+#![allow(clippy::needless_range_loop)]
 
 #[path = "baselines/mpc_clarabel.rs"]
 mod mpc_clarabel;
@@ -51,9 +55,14 @@ const BAND: f64 = 0.1;
 /// Length of the precomputed input tables (cyclic) [cycles].
 const TABLE: usize = 1 << 14;
 
-fn fast_group<'a>(c: &'a mut Criterion, name: &str) -> criterion::BenchmarkGroup<'a, criterion::measurement::WallTime> {
+fn fast_group<'a>(
+    c: &'a mut Criterion,
+    name: &str,
+) -> criterion::BenchmarkGroup<'a, criterion::measurement::WallTime> {
     let mut g = c.benchmark_group(name);
-    g.sample_size(40).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_millis(1500));
+    g.sample_size(40)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_millis(1500));
     g
 }
 
@@ -63,7 +72,10 @@ fn generator(c: &mut Criterion) {
     let plan_end: f64 = plan.phases.iter().map(|p| p.duration).sum();
     let mut g = fast_group(c, "cycle/generator");
     for f in FS {
-        let params = Params { preview_steps: f, ..Params::default() };
+        let params = Params {
+            preview_steps: f,
+            ..Params::default()
+        };
         let dt = params.dt;
         let mut gn = Generator::new(params, plan.clone()).expect("generator on the bundled walk");
         let input = StepInput::default();
@@ -151,7 +163,10 @@ fn preview_control(c: &mut Criterion) {
     let mut g = fast_group(c, "cycle/preview_control");
     for f in FS {
         let gains = PreviewGains::new(f, walk::DT, walk::ZC, walk::G, 1.0, R);
-        eprintln!("preview_control/{f}: DARE converged in {} iterations", gains.dare_iterations);
+        eprintln!(
+            "preview_control/{f}: DARE converged in {} iterations",
+            gains.dare_iterations
+        );
         let mut pc = PreviewControl::new(gains, [0.0, 0.0]);
         for j in 0..=f {
             pc.set_reference(j, refs[j]);
@@ -184,7 +199,10 @@ impl Robot {
         let n = 320;
         let total = Self::START + Self::LEN + 1280 + 2;
         let refs: Vec<[f64; 2]> = (0..total as i64).map(walk::zmp_ref).collect();
-        let mut pc = PreviewControl::new(PreviewGains::new(n, walk::DT, walk::ZC, walk::G, 1.0, R), [0.0, 0.0]);
+        let mut pc = PreviewControl::new(
+            PreviewGains::new(n, walk::DT, walk::ZC, walk::G, 1.0, R),
+            [0.0, 0.0],
+        );
         for j in 0..=n {
             pc.set_reference(j, refs[j]);
         }
@@ -214,12 +232,53 @@ impl Robot {
     }
 }
 
+/// Positional arguments (criterion's benchmark filters) of the bench binary.
+fn filters() -> Vec<String> {
+    const WITH_VALUE: [&str; 15] = [
+        "--save-baseline",
+        "--baseline",
+        "--baseline-lenient",
+        "--load-baseline",
+        "--profile-time",
+        "--sample-size",
+        "--warm-up-time",
+        "--measurement-time",
+        "--nresamples",
+        "--noise-threshold",
+        "--confidence-level",
+        "--significance-level",
+        "--output-format",
+        "--plotting-backend",
+        "--color",
+    ];
+    let mut out = Vec::new();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        if a.starts_with('-') {
+            if WITH_VALUE.contains(&a.as_str()) {
+                args.next();
+            }
+        } else {
+            out.push(a);
+        }
+    }
+    out
+}
+
 /// `cycle/mpc_clarabel/F`: condensed MPC solved by clarabel, both axes.
 fn mpc(c: &mut Criterion) {
+    // The MPC's setup (measured states, the F = 640 probe) takes seconds: skip it when the
+    // benchmark filter cannot select an MPC benchmark.
+    let f = filters();
+    if !f.is_empty() && !f.iter().any(|s| s.contains("mpc")) {
+        return;
+    }
+    // `cargo test --benches` runs every benchmark once (no `--bench` argument): no probing.
+    let measuring = std::env::args().any(|a| a == "--bench");
     let robot = Robot::new();
     let mut fs: Vec<usize> = MPC_FS.to_vec();
     // Probe F = 640: one cycle (both axes).
-    {
+    if measuring {
         let f = 640;
         let mut m = robot.mpc(f);
         let t0 = Instant::now();
@@ -227,20 +286,32 @@ fn mpc(c: &mut Criterion) {
         let t = t0.elapsed();
         if t < MPC_LIMIT {
             fs.push(f);
-            eprintln!("mpc_clarabel/{f}: one cycle took {:.2} s (< {} s): benchmarked", t.as_secs_f64(), MPC_LIMIT.as_secs());
+            eprintln!(
+                "mpc_clarabel/{f}: one cycle took {:.2} s (< {} s): benchmarked",
+                t.as_secs_f64(),
+                MPC_LIMIT.as_secs()
+            );
         } else {
-            eprintln!("mpc_clarabel/{f}: one cycle took {:.2} s (>= {} s): skipped", t.as_secs_f64(), MPC_LIMIT.as_secs());
+            eprintln!(
+                "mpc_clarabel/{f}: one cycle took {:.2} s (>= {} s): skipped",
+                t.as_secs_f64(),
+                MPC_LIMIT.as_secs()
+            );
         }
     }
     let mut g = c.benchmark_group("cycle/mpc_clarabel");
-    g.sampling_mode(SamplingMode::Flat).sample_size(10).warm_up_time(Duration::from_millis(100));
+    g.sampling_mode(SamplingMode::Flat)
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(100));
     for f in fs {
         // Size the measurement for 10 samples of at least one cycle each.
-        let mut m = robot.mpc(f);
-        let t0 = Instant::now();
-        robot.cycle(&mut m, f, Robot::START);
-        let one = t0.elapsed();
-        g.measurement_time((one * 12).max(Duration::from_secs(2)));
+        if measuring {
+            let mut m = robot.mpc(f);
+            let t0 = Instant::now();
+            robot.cycle(&mut m, f, Robot::START);
+            let one = t0.elapsed();
+            g.measurement_time((one * 12).max(Duration::from_secs(2)));
+        }
         let mut m = robot.mpc(f);
         let mut k = Robot::START;
         let mut iters_total = 0u64;
@@ -263,7 +334,10 @@ fn mpc(c: &mut Criterion) {
                 total
             })
         });
-        eprintln!("mpc_clarabel/{f}: {:.1} clarabel iterations per QP", iters_total as f64 / solves.max(1) as f64);
+        eprintln!(
+            "mpc_clarabel/{f}: {:.1} clarabel iterations per QP",
+            iters_total as f64 / solves.max(1) as f64
+        );
     }
     g.finish();
 }

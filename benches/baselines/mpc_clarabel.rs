@@ -164,7 +164,9 @@ impl CondensedMpc {
         let x = self.x[a];
         let w = &self.refs[a][self.head..self.head + f];
         // Free response minus reference: e_i = C A^{i+1} x − p_ref,k+1+i.
-        let e: Vec<f64> = (0..f).map(|i| self.s[i][0] * x[0] + self.s[i][1] * x[1] + self.s[i][2] * x[2] - w[i]).collect();
+        let e: Vec<f64> = (0..f)
+            .map(|i| self.s[i][0] * x[0] + self.s[i][1] * x[1] + self.s[i][2] * x[2] - w[i])
+            .collect();
         // Terminal DCM error of the free response.
         let xf = &self.xi_free;
         let exi = xf[0] * x[0] + xf[1] * x[1] + xf[2] * x[2] - w[f - 1];
@@ -206,7 +208,10 @@ impl CondensedMpc {
         bv.extend(e.iter().map(|ei| self.bound - ei));
         bv.extend(e.iter().map(|ei| self.bound + ei));
         let cones = [NonnegativeConeT(2 * f)];
-        let settings = DefaultSettings { verbose: false, ..DefaultSettings::default() };
+        let settings = DefaultSettings {
+            verbose: false,
+            ..DefaultSettings::default()
+        };
         let mut solver = DefaultSolver::new(&p, &q, &am, &bv, &cones, settings)
             .unwrap_or_else(|err| panic!("MPC F={f} axis {a}: clarabel setup failed: {err:?}"));
         solver.solve();

@@ -41,6 +41,16 @@ pub struct PreviewGains {
     pub gp: Vec<f64>,
     /// DARE iterations needed.
     pub dare_iterations: usize,
+    /// Augmented Ã, B̃, Q̃, R and the DARE solution P (for checking).
+    pub a_aug: Matrix4<f64>,
+    /// B̃.
+    pub b_aug: Vector4<f64>,
+    /// Q̃.
+    pub q_aug: Matrix4<f64>,
+    /// R.
+    pub r: f64,
+    /// P.
+    pub p_aug: Matrix4<f64>,
 }
 
 impl PreviewGains {
@@ -81,7 +91,11 @@ impl PreviewGains {
             if diff <= 1e-13 * scale {
                 break;
             }
-            assert!(iterations < 1_000_000, "preview control DARE did not converge (rel. change {})", diff / scale);
+            assert!(
+                iterations < 1_000_000,
+                "preview control DARE did not converge (rel. change {})",
+                diff / scale
+            );
         }
         let s = r + (bt.transpose() * p * bt)[0];
         let k: Matrix1x4<f64> = bt.transpose() * p * at / s;
@@ -95,7 +109,21 @@ impl PreviewGains {
             gp.push((bt.transpose() * x)[0] / s);
             x = ac.transpose() * x;
         }
-        PreviewGains { n, a, b, c, gi, gx, gp, dare_iterations: iterations }
+        PreviewGains {
+            n,
+            a,
+            b,
+            c,
+            gi,
+            gx,
+            gp,
+            dare_iterations: iterations,
+            a_aug: at,
+            b_aug: bt,
+            q_aug: q,
+            r,
+            p_aug: p,
+        }
     }
 }
 
@@ -135,9 +163,27 @@ impl PreviewControl {
         let b = [gains.b[0], gains.b[1], gains.b[2]];
         let c = [gains.c[0], gains.c[1], gains.c[2]];
         let gx = [gains.gx[0], gains.gx[1], gains.gx[2]];
-        let axes = [Axis { x: [init[0], 0.0, 0.0], sum_e: 0.0 }, Axis { x: [init[1], 0.0, 0.0], sum_e: 0.0 }];
+        let axes = [
+            Axis {
+                x: [init[0], 0.0, 0.0],
+                sum_e: 0.0,
+            },
+            Axis {
+                x: [init[1], 0.0, 0.0],
+                sum_e: 0.0,
+            },
+        ];
         let refs = [vec![init[0]; 2 * n1], vec![init[1]; 2 * n1]];
-        PreviewControl { g: gains, a, b, c, gx, axes, refs, head: 0 }
+        PreviewControl {
+            g: gains,
+            a,
+            b,
+            c,
+            gx,
+            axes,
+            refs,
+            head: 0,
+        }
     }
 
     /// The gains.
@@ -185,7 +231,8 @@ impl PreviewControl {
             for (g, r) in gr.iter().zip(wr) {
                 preview += g * r;
             }
-            let u = -self.g.gi * ax.sum_e - (self.gx[0] * x[0] + self.gx[1] * x[1] + self.gx[2] * x[2]) - preview;
+            let u =
+                -self.g.gi * ax.sum_e - (self.gx[0] * x[0] + self.gx[1] * x[1] + self.gx[2] * x[2]) - preview;
             let mut nx = [0.0; 3];
             for i in 0..3 {
                 nx[i] = self.a[i][0] * x[0] + self.a[i][1] * x[1] + self.a[i][2] * x[2] + self.b[i] * u;

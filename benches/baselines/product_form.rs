@@ -35,7 +35,14 @@ struct AxisMat {
 impl AxisMat {
     fn new(omega: f64, dt: f64) -> Self {
         let (c, s) = ((omega * dt).cosh(), (omega * dt).sinh());
-        AxisMat { a11: c, a12: s / omega, a21: omega * s, a22: c, b1: 1.0 - c, b2: -omega * s }
+        AxisMat {
+            a11: c,
+            a12: s / omega,
+            a21: omega * s,
+            a22: c,
+            b1: 1.0 - c,
+            b2: -omega * s,
+        }
     }
 }
 
@@ -55,11 +62,21 @@ impl ProductForm {
     pub fn new(f: usize, dt: f64, init: NodeDynamics) -> Self {
         let n = 2 * f + 1;
         let m = [AxisMat::new(init.omega[0], dt), AxisMat::new(init.omega[1], dt)];
-        ProductForm { f, n, dt, head: 0, nodes: vec![init; 2 * n], mats: vec![m; 2 * n] }
+        ProductForm {
+            f,
+            n,
+            dt,
+            head: 0,
+            nodes: vec![init; 2 * n],
+            mats: vec![m; 2 * n],
+        }
     }
 
     fn write(&mut self, ring: usize, d: NodeDynamics) {
-        let m = [AxisMat::new(d.omega[0], self.dt), AxisMat::new(d.omega[1], self.dt)];
+        let m = [
+            AxisMat::new(d.omega[0], self.dt),
+            AxisMat::new(d.omega[1], self.dt),
+        ];
         let ring = ring % self.n;
         self.nodes[ring] = d;
         self.nodes[ring + self.n] = d;
@@ -111,9 +128,15 @@ impl ProductForm {
             let vp = -(p11 * xp - xf + b1) / p12;
             let vf = (-p22 * (p11 * xp - xf + b1) + p12 * (p21 * xp + b2)) / p12;
             std::hint::black_box(vf); // eq. 21's second row, computed as the paper does
-            let x0 = [at0[0] * xp + at0[1] * vp + at0[4], at0[2] * xp + at0[3] * vp + at0[5]];
+            let x0 = [
+                at0[0] * xp + at0[1] * vp + at0[4],
+                at0[2] * xp + at0[3] * vp + at0[5],
+            ];
             // Eq. 22.
-            let x1 = [at1[0] * xp + at1[1] * vp + at1[4], at1[2] * xp + at1[3] * vp + at1[5]];
+            let x1 = [
+                at1[0] * xp + at1[1] * vp + at1[4],
+                at1[2] * xp + at1[3] * vp + at1[5],
+            ];
             let n0 = nodes[f];
             out.x0[a] = x0;
             out.x1[a] = x1;

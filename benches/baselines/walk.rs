@@ -36,5 +36,8 @@ pub fn node(k: i64) -> NodeDynamics {
     let t = k as f64 * DT;
     let hx = ZC + 0.05 * (t * 1.3).sin();
     let hy = hx + 0.01 * (t * 2.1).cos();
-    NodeDynamics { u: zmp_ref(k), omega: [(G / hx).sqrt(), (G / hy).sqrt()] }
+    NodeDynamics {
+        u: zmp_ref(k),
+        omega: [(G / hx).sqrt(), (G / hy).sqrt()],
+    }
 }
