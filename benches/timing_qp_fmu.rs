@@ -13,7 +13,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 #[path = "../tests/fmu_support/mod.rs"]
-#[allow(dead_code, unused_imports, missing_docs)]
+#[allow(unused_imports, missing_docs)]
 mod fmu_support;
 
 /// Input of an ideal sensor: the planned contacts report 200 N, landing limbs from the
@@ -21,7 +21,10 @@ mod fmu_support;
 /// the next phase only through the generator, so report it when its reference is down).
 fn sensed(g: &Generator) -> StepInput {
     let o = g.output();
-    let mut input = StepInput { contact_sensing: true, ..StepInput::default() };
+    let mut input = StepInput {
+        contact_sensing: true,
+        ..StepInput::default()
+    };
     for i in 0..4 {
         let l = &o.limbs[i];
         let down = l.in_contact || (l.position.z <= 1e-9 && l.velocity.z < 0.0);
@@ -53,7 +56,10 @@ fn timing(c: &mut Criterion) {
     // A cycle in which the timeline changes (a late contact: the phase is extended by ΔT and
     // every future window node is recomputed).
     let mut late = Generator::new(Params::default(), Plan::default_plan()).unwrap();
-    let mut input = StepInput { contact_sensing: true, ..StepInput::default() };
+    let mut input = StepInput {
+        contact_sensing: true,
+        ..StepInput::default()
+    };
     loop {
         let o = *late.output();
         for i in 0..4 {
@@ -67,7 +73,11 @@ fn timing(c: &mut Criterion) {
         late.step(&input).unwrap();
     }
     group.bench_function("timeline_change_cycle", |b| {
-        b.iter_batched(|| late.clone(), |mut g| black_box(g.step(&input).unwrap().com.x), BatchSize::SmallInput)
+        b.iter_batched(
+            || late.clone(),
+            |mut g| black_box(g.step(&input).unwrap().com.x),
+            BatchSize::SmallInput,
+        )
     });
     group.finish();
 }
@@ -85,12 +95,21 @@ fn qp(c: &mut Criterion) {
     // call runs the QP (re-using the solver, only the right-hand side changes).
     let cases: [(&str, Vec<Contact>); 2] = [
         ("2_limbs", vec![sole(0.0, 0.1, 0.5), sole(0.0, -0.1, 0.5)]),
-        ("4_limbs_4_vertices", vec![sole(0.0, 0.1, 0.3), sole(0.0, -0.1, 0.3), sole(0.45, 0.25, 0.2), sole(0.45, -0.25, 0.2)]),
+        (
+            "4_limbs_4_vertices",
+            vec![
+                sole(0.0, 0.1, 0.3),
+                sole(0.0, -0.1, 0.3),
+                sole(0.45, 0.25, 0.2),
+                sole(0.45, -0.25, 0.2),
+            ],
+        ),
     ];
     for (name, contacts) in cases {
         let mut d = Distributor::new(DistributionSettings::default()).unwrap();
         let set: [Option<&Contact>; 4] = std::array::from_fn(|i| contacts.get(i));
-        let alpha: [Vector3<f64>; 4] = std::array::from_fn(|i| contacts.get(i).map_or(Vector3::zeros(), |c| c.ratio));
+        let alpha: [Vector3<f64>; 4] =
+            std::array::from_fn(|i| contacts.get(i).map_or(Vector3::zeros(), |c| c.ratio));
         let mut k = 0u32;
         group.bench_function(name, |b| {
             b.iter(|| {
@@ -150,7 +169,10 @@ fn fmu(c: &mut Criterion) {
         .flat_map(|l| ["force", "moment"].map(move |p| (l, p)))
         .flat_map(|(l, p)| ["x", "y", "z"].map(move |a| vr(&format!("{l}.measured.{p}.{a}"))))
         .collect();
-    let outs: Vec<u32> = ["com.x", "com.y", "com.z", "zmp.x", "zmp.y", "feasibleZmp.x"].iter().map(|n| vr(n)).collect();
+    let outs: Vec<u32> = ["com.x", "com.y", "com.z", "zmp.x", "zmp.y", "feasibleZmp.x"]
+        .iter()
+        .map(|n| vr(n))
+        .collect();
     let zeros = vec![0.0; ins.len()];
     group.sample_size(10).measurement_time(Duration::from_secs(15));
     group.bench_function("walk_60s", |b| {

@@ -36,7 +36,14 @@ fn nan_force_names_the_limb() {
     bad.wrench[3].force.y = f64::NAN;
     refused(bad, |e| {
         let s = e.to_string();
-        matches!(e, StepError::NonFinite { limb: "right_hand", component: "force.y", .. }) && s.contains("right_hand")
+        matches!(
+            e,
+            StepError::NonFinite {
+                limb: "right_hand",
+                component: "force.y",
+                ..
+            }
+        ) && s.contains("right_hand")
     });
 }
 
@@ -44,20 +51,43 @@ fn nan_force_names_the_limb() {
 fn infinite_moment_names_the_limb() {
     let mut bad = StepInput::default();
     bad.wrench[0].moment.z = f64::NEG_INFINITY;
-    refused(bad, |e| matches!(e, StepError::NonFinite { limb: "left_foot", component: "moment.z", .. }));
+    refused(bad, |e| {
+        matches!(
+            e,
+            StepError::NonFinite {
+                limb: "left_foot",
+                component: "moment.z",
+                ..
+            }
+        )
+    });
 }
 
 #[test]
 fn pulling_normal_force_names_the_limb() {
-    let mut bad = StepInput { contact_sensing: true, ..StepInput::default() };
+    let mut bad = StepInput {
+        contact_sensing: true,
+        ..StepInput::default()
+    };
     bad.wrench[1].force.z = -100.0;
-    refused(bad, |e| matches!(e, StepError::NegativeNormal { limb: "right_foot", .. }) && e.to_string().contains("right_foot"));
+    refused(bad, |e| {
+        matches!(
+            e,
+            StepError::NegativeNormal {
+                limb: "right_foot",
+                ..
+            }
+        ) && e.to_string().contains("right_foot")
+    });
 }
 
 #[test]
 fn small_negative_noise_within_the_threshold_is_accepted() {
     let mut g = walking();
-    let mut input = StepInput { contact_sensing: true, ..StepInput::default() };
+    let mut input = StepInput {
+        contact_sensing: true,
+        ..StepInput::default()
+    };
     input.wrench[1].force.z = -0.5 * g.params().contact_threshold;
     assert!(g.step(&input).is_ok());
 }
@@ -66,18 +96,62 @@ fn small_negative_noise_within_the_threshold_is_accepted() {
 fn non_finite_modification_names_the_field() {
     let mut bad = StepInput::default();
     bad.modification.com_height_offset = f64::INFINITY;
-    refused(bad, |e| matches!(e, StepError::NonFiniteModification { field: "com_height_offset", .. }));
+    refused(bad, |e| {
+        matches!(
+            e,
+            StepError::NonFiniteModification {
+                field: "com_height_offset",
+                ..
+            }
+        )
+    });
 }
 
 #[test]
 fn invalid_parameters_name_the_field() {
     let cases: [(Params, &str); 6] = [
-        (Params { mass: 0.0, ..Params::default() }, "mass"),
-        (Params { dt: -0.005, ..Params::default() }, "dt"),
-        (Params { gravity: f64::NAN, ..Params::default() }, "gravity"),
-        (Params { short_term_poles: [0.015, 1.2, 0.985], ..Params::default() }, "short_term_poles[1]"),
-        (Params { friction: 0.0, ..Params::default() }, "friction"),
-        (Params { timing_margin: -0.1, ..Params::default() }, "timing_margin"),
+        (
+            Params {
+                mass: 0.0,
+                ..Params::default()
+            },
+            "mass",
+        ),
+        (
+            Params {
+                dt: -0.005,
+                ..Params::default()
+            },
+            "dt",
+        ),
+        (
+            Params {
+                gravity: f64::NAN,
+                ..Params::default()
+            },
+            "gravity",
+        ),
+        (
+            Params {
+                short_term_poles: [0.015, 1.2, 0.985],
+                ..Params::default()
+            },
+            "short_term_poles[1]",
+        ),
+        (
+            Params {
+                friction: 0.0,
+                ..Params::default()
+            },
+            "friction",
+        ),
+        (
+            Params {
+                timing_margin: -0.1,
+                ..Params::default()
+            },
+            "timing_margin",
+        ),
     ];
     for (p, field) in cases {
         match Generator::new(p, Plan::default_plan()) {
@@ -90,11 +164,20 @@ fn invalid_parameters_name_the_field() {
 #[test]
 fn changing_a_fixed_parameter_during_the_run_is_refused() {
     let mut g = walking();
-    let err = g.set_params(Params { mass: 70.0, ..Params::default() }).unwrap_err();
+    let err = g
+        .set_params(Params {
+            mass: 70.0,
+            ..Params::default()
+        })
+        .unwrap_err();
     assert!(matches!(err, ParamError::Fixed { field: "mass", .. }), "{err}");
     assert_eq!(g.params().mass, 65.0);
     // Tunable ones are accepted.
-    g.set_params(Params { short_term_poles: [0.02, 0.98, 0.98], ..Params::default() }).unwrap();
+    g.set_params(Params {
+        short_term_poles: [0.02, 0.98, 0.98],
+        ..Params::default()
+    })
+    .unwrap();
     g.step(&StepInput::default()).unwrap();
 }
 
@@ -111,6 +194,9 @@ fn invalid_replan_keeps_the_old_plan_running() {
     assert!(matches!(err, GeneratorError::Dynamics { phase: 0, .. }), "{err}");
     let mut r = reference;
     for _ in 0..50 {
-        assert_eq!(*g.step(&StepInput::default()).unwrap(), *r.step(&StepInput::default()).unwrap());
+        assert_eq!(
+            *g.step(&StepInput::default()).unwrap(),
+            *r.step(&StepInput::default()).unwrap()
+        );
     }
 }

@@ -12,12 +12,20 @@ use nalgebra::{Vector2, Vector3};
 
 /// Convex hull (counter-clockwise) by Andrew's monotone chain.
 fn hull(mut p: Vec<Vector2<f64>>) -> Vec<Vector2<f64>> {
-    p.sort_by(|a, b| a.x.partial_cmp(&b.x).unwrap().then(a.y.partial_cmp(&b.y).unwrap()));
+    p.sort_by(|a, b| {
+        a.x.partial_cmp(&b.x)
+            .unwrap()
+            .then(a.y.partial_cmp(&b.y).unwrap())
+    });
     let cross = |o: &Vector2<f64>, a: &Vector2<f64>, b: &Vector2<f64>| (a - o).perp(&(b - o));
     let mut h: Vec<Vector2<f64>> = Vec::new();
     for pass in 0..2 {
         let start = h.len();
-        let it: Box<dyn Iterator<Item = &Vector2<f64>>> = if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+        let it: Box<dyn Iterator<Item = &Vector2<f64>>> = if pass == 0 {
+            Box::new(p.iter())
+        } else {
+            Box::new(p.iter().rev())
+        };
         for q in it {
             while h.len() >= start + 2 && cross(&h[h.len() - 2], &h[h.len() - 1], q) <= 0.0 {
                 h.pop();
@@ -54,11 +62,16 @@ fn support(plan: &Plan, o: &Output) -> Vec<Vector2<f64>> {
 }
 
 fn check_run(landing_at: f64) -> (usize, usize) {
-    let params = Params { contact_debounce: 1, ..Params::default() };
+    let params = Params {
+        contact_debounce: 1,
+        ..Params::default()
+    };
     let mu = params.friction;
     let (m, g) = (params.mass, params.gravity);
     let plan = Plan::from_toml_str(&biped_toml(0.8, 0.2, 6, 0.2)).unwrap();
-    let mut s = Scripted::new(plan, params, move |_l, j, t_in| j % 2 == 0 || t_in >= landing_at - 1e-9);
+    let mut s = Scripted::new(plan, params, move |_l, j, t_in| {
+        j % 2 == 0 || t_in >= landing_at - 1e-9
+    });
     s.run_to_end(1.0);
     let (mut outside, mut solved) = (0, 0);
     for o in &s.out {
@@ -68,8 +81,19 @@ fn check_run(landing_at: f64) -> (usize, usize) {
             outside += 1;
         }
         let feasible = inside_margin(&poly, &o.feasible_zmp.xy());
-        assert!(feasible > -1e-6, "t={}: feasible ZMP {:?} outside the support polygon by {}", o.time, o.feasible_zmp, -feasible);
-        assert!(o.qp_status == 0 || o.qp_status == 1, "t={}: QP status {}", o.time, o.qp_status);
+        assert!(
+            feasible > -1e-6,
+            "t={}: feasible ZMP {:?} outside the support polygon by {}",
+            o.time,
+            o.feasible_zmp,
+            -feasible
+        );
+        assert!(
+            o.qp_status == 0 || o.qp_status == 1,
+            "t={}: QP status {}",
+            o.time,
+            o.qp_status
+        );
         solved += (o.qp_status == 1) as usize;
         // Independent check of the realised wrench: its centre of pressure on the ground is
         // the reported feasible ZMP, and each limb force is inside its friction pyramid.
@@ -82,17 +106,40 @@ fn check_run(landing_at: f64) -> (usize, usize) {
             if o.limbs[i].in_contact {
                 let fz = w.force.z;
                 assert!(fz >= -1e-9, "t={}: limb {i} pulls ({fz} N)", o.time);
-                assert!(w.force.x.abs() + w.force.y.abs() <= mu * fz + 1e-6 * (m * g), "t={}: limb {i} slips", o.time);
+                assert!(
+                    w.force.x.abs() + w.force.y.abs() <= mu * fz + 1e-6 * (m * g),
+                    "t={}: limb {i} slips",
+                    o.time
+                );
             } else {
-                assert!(w.force.norm() < 1e-9, "t={}: force on limb {i} not in contact", o.time);
+                assert!(
+                    w.force.norm() < 1e-9,
+                    "t={}: force on limb {i} not in contact",
+                    o.time
+                );
             }
         }
         let z = o.feasible_zmp.z;
         let cop = Vector2::new((z * f.x - n.y) / f.z, (z * f.y + n.x) / f.z);
-        assert!((cop - o.feasible_zmp.xy()).norm() < 1e-6, "t={}: CoP {:?} vs feasible ZMP {:?}", o.time, cop, o.feasible_zmp);
-        assert!((f.z - m * (g + o.com_acc.z)).abs() < 1e-6 * m * g, "t={}: vertical force {} not reproduced", o.time, f.z);
+        assert!(
+            (cop - o.feasible_zmp.xy()).norm() < 1e-6,
+            "t={}: CoP {:?} vs feasible ZMP {:?}",
+            o.time,
+            cop,
+            o.feasible_zmp
+        );
+        assert!(
+            (f.z - m * (g + o.com_acc.z)).abs() < 1e-6 * m * g,
+            "t={}: vertical force {} not reproduced",
+            o.time,
+            f.z
+        );
         if o.qp_status == 0 {
-            assert!((o.feasible_zmp.xy() - o.zmp.xy()).norm() < 1e-9, "t={}: no QP but ZMP changed", o.time);
+            assert!(
+                (o.feasible_zmp.xy() - o.zmp.xy()).norm() < 1e-9,
+                "t={}: no QP but ZMP changed",
+                o.time
+            );
         }
     }
     (outside, solved)
@@ -101,14 +148,23 @@ fn check_run(landing_at: f64) -> (usize, usize) {
 #[test]
 fn early_contact_fig8b_output_zmp_stays_feasible() {
     let (outside, solved) = check_run(0.6);
-    assert!(outside > 0, "the generated ZMP never left the support polygon: the test exercises nothing");
-    assert!(solved >= outside, "QP solved {solved} times for {outside} infeasible cycles");
+    assert!(
+        outside > 0,
+        "the generated ZMP never left the support polygon: the test exercises nothing"
+    );
+    assert!(
+        solved >= outside,
+        "QP solved {solved} times for {outside} infeasible cycles"
+    );
 }
 
 #[test]
 fn late_contact_fig8c_output_zmp_stays_feasible() {
     let (outside, solved) = check_run(1.0);
-    assert!(outside > 0, "the generated ZMP never left the support polygon: the test exercises nothing");
+    assert!(
+        outside > 0,
+        "the generated ZMP never left the support polygon: the test exercises nothing"
+    );
     assert!(solved >= outside);
 }
 
@@ -116,11 +172,17 @@ fn late_contact_fig8c_output_zmp_stays_feasible() {
 fn qp_runs_rarely_on_the_default_plan() {
     let plan = Plan::default_plan();
     let durations: Vec<f64> = plan.phases.iter().map(|p| p.duration).collect();
-    let mut s = Scripted::new(plan, Params::default(), move |_l, j, t_in| t_in >= durations[j] - 1e-9);
+    let mut s = Scripted::new(plan, Params::default(), move |_l, j, t_in| {
+        t_in >= durations[j] - 1e-9
+    });
     s.run_to_end(1.0);
     let solved = s.out.iter().filter(|o| o.qp_status == 1).count();
     let failed = s.out.iter().filter(|o| o.qp_status >= 2).count();
     eprintln!("default plan: QP solved in {solved} of {} cycles", s.out.len());
     assert_eq!(failed, 0);
-    assert!(solved * 10 < s.out.len(), "QP in {solved} of {} cycles", s.out.len());
+    assert!(
+        solved * 10 < s.out.len(),
+        "QP in {solved} of {} cycles",
+        s.out.len()
+    );
 }

@@ -86,7 +86,12 @@ fn allocations(steps: usize, sensing: bool) -> (usize, usize) {
         assert!(!c.is_null());
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
         assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
-        let vr = t.variables().iter().find(|v| v.name == "contactSensing").unwrap().vr;
+        let vr = t
+            .variables()
+            .iter()
+            .find(|v| v.name == "contactSensing")
+            .unwrap()
+            .vr;
         let flag: fmi2Boolean = sensing as fmi2Boolean;
         assert_eq!(fmi2SetBoolean(c, &vr, 1, &flag), fmi2Status_fmi2OK);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2Status_fmi2OK);

@@ -10,7 +10,10 @@ use multicontact_com::generator::plan::Plan;
 
 #[test]
 fn transient_force_before_the_landing_window_is_not_a_landing() {
-    let params = Params { contact_debounce: 1, ..Params::default() };
+    let params = Params {
+        contact_debounce: 1,
+        ..Params::default()
+    };
     let plan = Plan::from_toml_str(&biped_toml(0.8, 0.2, 4, 0.25)).unwrap();
     // Swing limb: loaded for 10 ms after lift-off, unloaded, a 20 ms bump at 0.1 s, then the
     // real contact at the nominal 0.8 s.
@@ -25,5 +28,8 @@ fn transient_force_before_the_landing_window_is_not_a_landing() {
     let o = s.out.last().unwrap();
     assert_eq!(o.missed_contacts, 0);
     let lf = o.limbs[Limb::LeftFoot.index()].position;
-    assert!((lf.x - 1.0).abs() < 1e-9 && lf.z.abs() < 1e-9, "left foot ended at {lf:?}");
+    assert!(
+        (lf.x - 1.0).abs() < 1e-9 && lf.z.abs() < 1e-9,
+        "left foot ended at {lf:?}"
+    );
 }

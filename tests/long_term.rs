@@ -172,6 +172,8 @@ fn agrees_with_paper_product_form_where_that_is_accurate() {
 }
 
 #[test]
+// `!(e < tol)` on purpose: a NaN/inf product form also counts as inaccurate.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn product_form_loses_accuracy_at_long_windows_but_ours_does_not() {
     // The motivation of the stable formulation: at F = 1280 the product form is far off.
     let dt = 0.005;

@@ -30,7 +30,10 @@ static A: Counting = Counting;
 /// allocations in cycles without QP, allocations in QP cycles).
 fn run(sensing: bool) -> (usize, usize, usize, usize) {
     let mut gen = Generator::new(Params::default(), Plan::default_plan()).unwrap();
-    let mut input = StepInput { contact_sensing: sensing, ..StepInput::default() };
+    let mut input = StepInput {
+        contact_sensing: sensing,
+        ..StepInput::default()
+    };
     for _ in 0..10 {
         gen.step(&input).unwrap();
     }
@@ -63,6 +66,9 @@ fn step_does_not_allocate_outside_the_qp() {
         let (plain, qp, a_plain, a_qp) = run(sensing);
         eprintln!("sensing={sensing}: {plain} cycles without QP ({a_plain} allocations), {qp} QP cycles ({a_qp} allocations, {:.0} per QP)", a_qp as f64 / qp.max(1) as f64);
         assert!(plain > 4000, "plan too short to be a meaningful check: {plain}");
-        assert_eq!(a_plain, 0, "{a_plain} heap allocations in {plain} cycles without QP (sensing={sensing})");
+        assert_eq!(
+            a_plain, 0,
+            "{a_plain} heap allocations in {plain} cycles without QP (sensing={sensing})"
+        );
     }
 }

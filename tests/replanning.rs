@@ -31,7 +31,10 @@ fn run(mut modify: impl FnMut(f64, &mut Generator) -> Modification) -> (Generato
         }
         let t = gen.time();
         let modification = modify(t, &mut gen);
-        let input = StepInput { modification, ..StepInput::default() };
+        let input = StepInput {
+            modification,
+            ..StepInput::default()
+        };
         out.push(*gen.step(&input).unwrap());
     }
     (gen, out)
@@ -49,7 +52,11 @@ fn next_landing_moved_0_3_s_before_landing() {
     let offset = nalgebra::Vector3::new(0.05, 0.03, 0.0);
     let (_, nominal) = run(|_, _| Modification::default());
     let (gen, out) = run(|t, _| Modification {
-        next_landing_offset: if t >= 2.5 - 1e-9 { offset } else { nalgebra::Vector3::zeros() },
+        next_landing_offset: if t >= 2.5 - 1e-9 {
+            offset
+        } else {
+            nalgebra::Vector3::zeros()
+        },
         ..Modification::default()
     });
     continuity(&out);
@@ -68,11 +75,18 @@ fn next_landing_moved_0_3_s_before_landing() {
         .fold(0.0, f64::max);
     // Stated bound on the swing acceleration after a late change: 20 m/s².
     assert!(dv_limb < 20.0 * DT, "swing velocity jump {dv_limb}");
-    let overshoot = out.iter().filter(|o| o.time > 2.5).map(|o| (o.zmp.xy() - o.planned_zmp.xy()).norm()).fold(0.0, f64::max);
+    let overshoot = out
+        .iter()
+        .filter(|o| o.time > 2.5)
+        .map(|o| (o.zmp.xy() - o.planned_zmp.xy()).norm())
+        .fold(0.0, f64::max);
     assert!(overshoot < ZMP_OVERSHOOT, "ZMP overshoot {overshoot}");
     // The change shifts the planned ZMP of phase 4 by the offset (same cycle effect on the plan).
     // (mid double support, 2.9 s: half the ratio on the moved foot)
-    assert!((at(&out, 2.9).planned_zmp.xy() - at(&nominal, 2.9).planned_zmp.xy() - 0.5 * offset.xy()).norm() < 1e-9);
+    assert!(
+        (at(&out, 2.9).planned_zmp.xy() - at(&nominal, 2.9).planned_zmp.xy() - 0.5 * offset.xy()).norm()
+            < 1e-9
+    );
 }
 
 #[test]
@@ -99,11 +113,17 @@ fn duration_changed_mid_phase() {
 
 #[test]
 fn com_height_offset_is_blended_in() {
-    let (_, out) = run(|t, _| Modification { com_height_offset: if t >= 3.0 - 1e-9 { -0.1 } else { 0.0 }, ..Modification::default() });
+    let (_, out) = run(|t, _| Modification {
+        com_height_offset: if t >= 3.0 - 1e-9 { -0.1 } else { 0.0 },
+        ..Modification::default()
+    });
     continuity(&out);
     let last = out.last().unwrap();
     assert!((last.com.z - 0.7).abs() < 1e-9, "final height {}", last.com.z);
-    let dz = out.windows(2).map(|w| (w[1].com_vel.z - w[0].com_vel.z).abs()).fold(0.0, f64::max);
+    let dz = out
+        .windows(2)
+        .map(|w| (w[1].com_vel.z - w[0].com_vel.z).abs())
+        .fold(0.0, f64::max);
     assert!(dz <= A_MAX * DT, "vertical velocity jump {dz}");
 }
 
@@ -116,8 +136,14 @@ fn new_plan_swapped_in_mid_walk() {
             // In double support (phase 8, 4.8 .. 5.0 s): from the current feet, one step that
             // brings the right foot beside the left one, then stand at a lower height.
             let o = *gen.output();
-            let (l, r) = (o.limbs[Limb::LeftFoot.index()].position, o.limbs[Limb::RightFoot.index()].position);
-            assert!(o.limbs[0].in_contact && o.limbs[1].in_contact, "swap must happen in double support");
+            let (l, r) = (
+                o.limbs[Limb::LeftFoot.index()].position,
+                o.limbs[Limb::RightFoot.index()].position,
+            );
+            assert!(
+                o.limbs[0].in_contact && o.limbs[1].in_contact,
+                "swap must happen in double support"
+            );
             let toml = format!(
                 "initial_com_height = 0.75\n\
                  [[phase]]\nduration = 0.4\n[phase.contacts.left_foot]\nposition = [{lx}, {ly}, 0]\nratio = 0.5\n[phase.contacts.right_foot]\nposition = [{rx}, {ry}, 0]\nratio = 0.5\n\
@@ -136,8 +162,16 @@ fn new_plan_swapped_in_mid_walk() {
     continuity(&out);
     assert_eq!(gen.plan().phases.len(), 3, "the new plan is in force");
     let last = out.last().unwrap();
-    assert!((last.com.xy() - goal).norm() < 0.005, "CoM {:?} vs new goal {:?}", last.com.xy(), goal);
+    assert!(
+        (last.com.xy() - goal).norm() < 0.005,
+        "CoM {:?} vs new goal {:?}",
+        last.com.xy(),
+        goal
+    );
     assert!((last.com.z - 0.75).abs() < 1e-9);
-    let dz = out.windows(2).map(|w| (w[1].com.z - w[0].com.z).abs()).fold(0.0, f64::max);
+    let dz = out
+        .windows(2)
+        .map(|w| (w[1].com.z - w[0].com.z).abs())
+        .fold(0.0, f64::max);
     assert!(dz < 0.01, "height jump {dz}");
 }

@@ -27,7 +27,12 @@ fn closed_loop_eigenvalues_are_the_requested_poles() {
             let want = [-(l1 + l2 + l3), l1 * l2 + l1 * l3 + l2 * l3, -l1 * l2 * l3];
             let got = char_poly(&cl);
             for i in 0..3 {
-                assert!((got[i] - want[i]).abs() < 1e-9, "h={h} poles={poles:?}: coefficient {i} {} vs {}", got[i], want[i]);
+                assert!(
+                    (got[i] - want[i]).abs() < 1e-9,
+                    "h={h} poles={poles:?}: coefficient {i} {} vs {}",
+                    got[i],
+                    want[i]
+                );
             }
         }
     }
@@ -40,17 +45,29 @@ fn a_jump_of_the_long_term_reference_is_tracked_continuously() {
     let poles = [0.015, 0.985, 0.985];
     let mut st = ShortTermAxis::new(0.0);
     // At rest at 0, then the long-term trajectory jumps to a standing state at 0.05 m.
-    let r = Reference { x0: [0.05, 0.0], u: [0.05, 0.05], omega, e };
+    let r = Reference {
+        x0: [0.05, 0.0],
+        u: [0.05, 0.05],
+        omega,
+        e,
+    };
     let mut prev = st.state;
     let mut max_dv = 0.0f64;
     for _ in 0..2000 {
         st.step(&r, dt, poles);
         max_dv = max_dv.max((st.state[1] - prev[1]).abs());
-        assert!((st.state[0] - prev[0]).abs() < 0.5 * dt, "position jump (faster than 0.5 m/s)");
+        assert!(
+            (st.state[0] - prev[0]).abs() < 0.5 * dt,
+            "position jump (faster than 0.5 m/s)"
+        );
         prev = st.state;
     }
     // Continuous velocity: bounded acceleration (ω² · 5 cm · a few) per cycle.
     assert!(max_dv < omega * omega * 0.2 * dt, "velocity jump {max_dv}");
     // Converges onto the new reference.
-    assert!((st.state - Vector3::new(0.05, 0.0, 0.05)).norm() < 1e-6, "{:?}", st.state);
+    assert!(
+        (st.state - Vector3::new(0.05, 0.0, 0.05)).norm() < 1e-6,
+        "{:?}",
+        st.state
+    );
 }

@@ -28,7 +28,11 @@ fn limbs_are_fixed_in_contact_and_smooth_in_swing() {
             let (a, b) = (&w[0].limbs[i], &w[1].limbs[i]);
             if b.in_contact {
                 let c = plan.phases[w[1].phase].contacts[i].as_ref().unwrap();
-                assert_eq!(b.position, c.position, "t={}: limb {i} not at its contact", w[1].time);
+                assert_eq!(
+                    b.position, c.position,
+                    "t={}: limb {i} not at its contact",
+                    w[1].time
+                );
                 assert_eq!(b.velocity, nalgebra::Vector3::zeros());
             }
             // Continuity: the position change matches the mean velocity (trapezoidal rule,
@@ -36,10 +40,24 @@ fn limbs_are_fixed_in_contact_and_smooth_in_swing() {
             if !a.in_contact && !b.in_contact {
                 let fd = (b.position - a.position) / DT;
                 let mid = 0.5 * (a.velocity + b.velocity);
-                assert!((fd - mid).norm() < 0.02, "t={}: limb {i} velocity inconsistent ({:?} vs {:?})", w[1].time, fd, mid);
-                assert!((b.velocity - a.velocity).norm() < 20.0 * DT, "t={}: limb {i} velocity jump", w[1].time);
+                assert!(
+                    (fd - mid).norm() < 0.02,
+                    "t={}: limb {i} velocity inconsistent ({:?} vs {:?})",
+                    w[1].time,
+                    fd,
+                    mid
+                );
+                assert!(
+                    (b.velocity - a.velocity).norm() < 20.0 * DT,
+                    "t={}: limb {i} velocity jump",
+                    w[1].time
+                );
             }
-            assert!((b.position - a.position).norm() < 3.0 * DT, "t={}: limb {i} position jump", w[1].time);
+            assert!(
+                (b.position - a.position).norm() < 3.0 * DT,
+                "t={}: limb {i} position jump",
+                w[1].time
+            );
         }
     }
 }
@@ -53,9 +71,11 @@ fn swing_lifts_by_the_step_height_and_approaches_along_the_normal_at_the_landing
     for j in 1..plan.phases.len() - 1 {
         for l in [Limb::LeftFoot, Limb::RightFoot] {
             let i = l.index();
-            let (Some(prev), None, Some(next)) =
-                (&plan.phases[j - 1].contacts[i], &plan.phases[j].contacts[i], &plan.phases[j + 1].contacts[i])
-            else {
+            let (Some(prev), None, Some(next)) = (
+                &plan.phases[j - 1].contacts[i],
+                &plan.phases[j].contacts[i],
+                &plan.phases[j + 1].contacts[i],
+            ) else {
                 continue;
             };
             swings += 1;
@@ -64,15 +84,30 @@ fn swing_lifts_by_the_step_height_and_approaches_along_the_normal_at_the_landing
             let dur = plan.phases[j].duration;
             let t_a = t0 + plan.phases[j].min_duration.max(dur - params.timing_margin);
             // Apex: at least the step height above both ends.
-            let apex = in_phase.iter().map(|o| o.limbs[i].position.z).fold(f64::MIN, f64::max);
-            assert!(apex >= prev.position.z.max(next.position.z) + plan.step_height, "phase {j}: apex {apex}");
+            let apex = in_phase
+                .iter()
+                .map(|o| o.limbs[i].position.z)
+                .fold(f64::MIN, f64::max);
+            assert!(
+                apex >= prev.position.z.max(next.position.z) + plan.step_height,
+                "phase {j}: apex {apex}"
+            );
             // Approach: straight down the normal at the landing speed, reaching the contact at
             // the nominal landing time.
             for o in in_phase.iter().filter(|o| o.time >= t_a + 1e-9) {
                 let v = o.limbs[i].velocity;
-                assert!((v + next.normal * params.landing_speed).norm() < 1e-9, "t={}: approach velocity {:?}", o.time, v);
+                assert!(
+                    (v + next.normal * params.landing_speed).norm() < 1e-9,
+                    "t={}: approach velocity {:?}",
+                    o.time,
+                    v
+                );
                 let p = next.position + next.normal * (params.landing_speed * (t0 + dur - o.time));
-                assert!((o.limbs[i].position - p).norm() < 1e-9, "t={}: approach position", o.time);
+                assert!(
+                    (o.limbs[i].position - p).norm() < 1e-9,
+                    "t={}: approach position",
+                    o.time
+                );
             }
         }
     }
@@ -83,19 +118,39 @@ fn swing_lifts_by_the_step_height_and_approaches_along_the_normal_at_the_landing
 fn early_landings_raise_the_contact_and_the_waist_by_the_ratio_weighted_error() {
     // Fig. 8(b) setting: every single support lands 0.2 s early, i.e. 4 cm above the plan
     // (the approach starts 0.2 s · 0.2 m/s above the contact).
-    let params = Params { contact_debounce: 1, ..Params::default() };
+    let params = Params {
+        contact_debounce: 1,
+        ..Params::default()
+    };
     let plan = Plan::from_toml_str(&biped_toml(0.8, 0.2, 6, 0.2)).unwrap();
-    let mut s = Scripted::new(plan, params.clone(), |_l, j, t_in| j % 2 == 0 || t_in >= 0.6 - 1e-9);
+    let mut s = Scripted::new(plan, params.clone(), |_l, j, t_in| {
+        j % 2 == 0 || t_in >= 0.6 - 1e-9
+    });
     s.run_to_end(2.0);
-    let err = params.landing_speed * params.timing_margin; // 0.04 m
+    // Landing-height error of an early landing at the minimum: 0.2 s · 0.2 m/s = 0.04 m.
+    let err = params.landing_speed * params.timing_margin;
     // First landing: right foot +4 cm, left foot 0 → double-support target 0.5/0.5 → +2 cm,
     // reached at the end of that double support.
-    let end_ds = s.out.iter().filter(|o| o.phase == 2).last().unwrap();
-    assert!((end_ds.com.z - (0.8 + 0.5 * err)).abs() < 1e-9, "after the first landing: z = {}", end_ds.com.z);
-    let rf = s.gen.plan().phases[2].contacts[Limb::RightFoot.index()].as_ref().unwrap();
-    assert!((rf.position.z - err).abs() < 1e-9, "landed contact at z = {}", rf.position.z);
+    let end_ds = s.out.iter().rfind(|o| o.phase == 2).unwrap();
+    assert!(
+        (end_ds.com.z - (0.8 + 0.5 * err)).abs() < 1e-9,
+        "after the first landing: z = {}",
+        end_ds.com.z
+    );
+    let rf = s.gen.plan().phases[2].contacts[Limb::RightFoot.index()]
+        .as_ref()
+        .unwrap();
+    assert!(
+        (rf.position.z - err).abs() < 1e-9,
+        "landed contact at z = {}",
+        rf.position.z
+    );
     // All later landings are 4 cm high too: the robot ends standing 4 cm higher.
     let last = s.out.last().unwrap();
-    assert!((last.com.z - (0.8 + err)).abs() < 1e-9, "final z = {}", last.com.z);
+    assert!(
+        (last.com.z - (0.8 + err)).abs() < 1e-9,
+        "final z = {}",
+        last.com.z
+    );
     assert!(max_dv(&s.out) < 5.0 * DT);
 }

@@ -16,7 +16,10 @@ const A_MAX: f64 = 5.0;
 
 /// The scripted signal is the detection itself: no debounce delay.
 fn params() -> Params {
-    Params { contact_debounce: 1, ..Params::default() }
+    Params {
+        contact_debounce: 1,
+        ..Params::default()
+    }
 }
 
 /// Single-support phases of the Fig. 8 plan.
@@ -60,9 +63,18 @@ fn nominal() -> Vec<Output> {
 fn fig8a_on_time_contacts_keep_the_plan_and_track_the_zmp() {
     let s = run(Some(0.8));
     for j in SS {
-        assert!((phase_duration(&s.out, j) - 0.8).abs() < DT / 2.0, "phase {j}: {}", phase_duration(&s.out, j));
+        assert!(
+            (phase_duration(&s.out, j) - 0.8).abs() < DT / 2.0,
+            "phase {j}: {}",
+            phase_duration(&s.out, j)
+        );
     }
-    let worst = s.out.iter().filter(|o| o.time > 0.5).map(|o| (o.zmp.xy() - o.planned_zmp.xy()).norm()).fold(0.0, f64::max);
+    let worst = s
+        .out
+        .iter()
+        .filter(|o| o.time > 0.5)
+        .map(|o| (o.zmp.xy() - o.planned_zmp.xy()).norm())
+        .fold(0.0, f64::max);
     assert!(worst < 0.01, "|ZMP − planned| = {worst}");
     assert_eq!(s.out.last().unwrap().missed_contacts, 0);
 }
@@ -73,21 +85,34 @@ fn fig8b_early_contact_shortens_single_support_and_accelerates_the_com() {
     let s = run(Some(0.6));
     for j in SS {
         let d = phase_duration(&s.out, j);
-        assert!((d - 0.6).abs() <= DT + 1e-9, "single support {j} lasted {d} s, expected 0.6 ± ΔT");
+        assert!(
+            (d - 0.6).abs() <= DT + 1e-9,
+            "single support {j} lasted {d} s, expected 0.6 ± ΔT"
+        );
     }
     // Later phases shift earlier: the final standing phase starts 7 × 0.2 s earlier.
     let start = |o: &[Output], j: usize| o.iter().find(|o| o.phase == j).unwrap().time;
     let last = s.out.last().unwrap().phase;
     let shift = start(&s.out, last) - start(&nom, last);
-    assert!((shift + 0.2 * SS.len() as f64).abs() <= SS.len() as f64 * DT + 1e-9, "final phase shifted by {shift} s");
+    assert!(
+        (shift + 0.2 * SS.len() as f64).abs() <= SS.len() as f64 * DT + 1e-9,
+        "final phase shifted by {shift} s"
+    );
     assert!((s.out.last().unwrap().timing_shift - shift).abs() < 1e-9);
-    assert!(max_dv(&s.out) <= A_MAX * DT, "CoM velocity jump {}", max_dv(&s.out));
+    assert!(
+        max_dv(&s.out) <= A_MAX * DT,
+        "CoM velocity jump {}",
+        max_dv(&s.out)
+    );
     // Right after each early contact the generated ZMP moves away from the planned one
     // against the CoM velocity, which accelerates the CoM (Fig. 8(b)).
     for j in SS {
         let t_land = start(&s.out, j + 1);
         let dev = mean_deviation(&s.out, t_land, t_land + 0.1);
-        assert!(dev < -1e-4, "phase {j}: generated − planned ZMP along v = {dev} (expected < 0)");
+        assert!(
+            dev < -1e-4,
+            "phase {j}: generated − planned ZMP along v = {dev} (expected < 0)"
+        );
     }
     // The walk still ends at its goal (the early landings were 4 cm high: compare x, y).
     let (a, b) = (s.out.last().unwrap(), nom.last().unwrap());
@@ -101,14 +126,25 @@ fn fig8c_late_contact_extends_single_support_one_cycle_at_a_time() {
     let s = run(Some(1.0));
     for j in SS {
         let d = phase_duration(&s.out, j);
-        assert!((d - 1.0).abs() <= DT + 1e-9, "single support {j} lasted {d} s, expected 1.0 ± ΔT");
+        assert!(
+            (d - 1.0).abs() <= DT + 1e-9,
+            "single support {j} lasted {d} s, expected 1.0 ± ΔT"
+        );
     }
     // Extension happens by one ΔT per cycle.
     for w in s.out.windows(2) {
         let ds = w[1].timing_shift - w[0].timing_shift;
-        assert!(ds.abs() < 1e-9 || (ds - DT).abs() < 1e-9, "timing shift jumped by {ds} at t={}", w[1].time);
+        assert!(
+            ds.abs() < 1e-9 || (ds - DT).abs() < 1e-9,
+            "timing shift jumped by {ds} at t={}",
+            w[1].time
+        );
     }
-    assert!(max_dv(&s.out) <= A_MAX * DT, "CoM velocity jump {}", max_dv(&s.out));
+    assert!(
+        max_dv(&s.out) <= A_MAX * DT,
+        "CoM velocity jump {}",
+        max_dv(&s.out)
+    );
     // While waiting for the contact the generated ZMP overshoots the planned one in the
     // direction of the CoM velocity, which decelerates the CoM (Fig. 8(c)).
     let start = |o: &[Output], j: usize| o.iter().find(|o| o.phase == j).unwrap().time;
@@ -116,7 +152,10 @@ fn fig8c_late_contact_extends_single_support_one_cycle_at_a_time() {
     for j in SS[..6].iter().copied() {
         let t_nom_end = start(&s.out, j) + 0.8;
         let dev = mean_deviation(&s.out, t_nom_end, t_nom_end + 0.2);
-        assert!(dev > 1e-4, "phase {j}: generated − planned ZMP along v = {dev} (expected > 0)");
+        assert!(
+            dev > 1e-4,
+            "phase {j}: generated − planned ZMP along v = {dev} (expected > 0)"
+        );
     }
     assert_eq!(s.out.last().unwrap().missed_contacts, 0);
     assert!((s.out.last().unwrap().com.xy() - nom.last().unwrap().com.xy()).norm() < 1e-3);
@@ -126,14 +165,22 @@ fn fig8c_late_contact_extends_single_support_one_cycle_at_a_time() {
 fn no_contact_ends_the_phase_at_its_maximum_and_is_reported() {
     let nom = nominal();
     // Only the first single support never gets its contact.
-    let mut s = Scripted::new(fig8_plan(), params(), |_l, j, t_in| j != 1 && (j % 2 == 0 || t_in >= 0.8 - 1e-9));
+    let mut s = Scripted::new(fig8_plan(), params(), |_l, j, t_in| {
+        j != 1 && (j % 2 == 0 || t_in >= 0.8 - 1e-9)
+    });
     s.run_to_end(2.0);
     let d = phase_duration(&s.out, 1);
-    assert!((d - 1.0).abs() <= DT + 1e-9, "phase lasted {d} s, expected nominal + 0.2 s");
+    assert!(
+        (d - 1.0).abs() <= DT + 1e-9,
+        "phase lasted {d} s, expected nominal + 0.2 s"
+    );
     let o = s.out.last().unwrap();
     assert_eq!(o.missed_contacts, 1);
     assert!(all_finite(&s.out));
-    assert!((o.com.xy() - nom.last().unwrap().com.xy()).norm() < 1e-3, "walk did not continue to its goal");
+    assert!(
+        (o.com.xy() - nom.last().unwrap().com.xy()).norm() < 1e-3,
+        "walk did not continue to its goal"
+    );
 }
 
 #[test]
@@ -148,7 +195,10 @@ fn trot_phase_ends_only_when_both_swing_limbs_have_landed() {
         .unwrap();
     let nominal = plan.phases[j].duration;
     // In that phase one limb lands 0.1 s early, the other 0.1 s late.
-    let swing: Vec<Limb> = Limb::ALL.into_iter().filter(|l| !plan.in_contact(j)[l.index()]).collect();
+    let swing: Vec<Limb> = Limb::ALL
+        .into_iter()
+        .filter(|l| !plan.in_contact(j)[l.index()])
+        .collect();
     let (first, second) = (swing[0], swing[1]);
     let durations: Vec<f64> = plan.phases.iter().map(|p| p.duration).collect();
     let mut s = Scripted::new(plan, params(), move |l, k, t_in| {
@@ -164,8 +214,11 @@ fn trot_phase_ends_only_when_both_swing_limbs_have_landed() {
     });
     s.run_to_end(1.0);
     let d = phase_duration(&s.out, j);
-    assert!((d - (nominal + 0.1)).abs() <= 2.0 * DT + 1e-9, "trot phase lasted {d} s, expected {} s", nominal + 0.1);
+    assert!(
+        (d - (nominal + 0.1)).abs() <= 2.0 * DT + 1e-9,
+        "trot phase lasted {d} s, expected {} s",
+        nominal + 0.1
+    );
     assert_eq!(s.out.last().unwrap().missed_contacts, 0);
     assert!(max_dv(&s.out) <= A_MAX * DT);
 }
-

@@ -127,7 +127,13 @@ fn lowering_the_com_keeps_tracking_and_dynamics() {
     // ω² = (g + z̈)/(z − Σα p_z) (eq. 18) at every sample, with flat ground (p_z = 0).
     for o in &out {
         let w2 = (9.8 + o.com_acc.z) / o.com.z;
-        assert!((o.omega[0] * o.omega[0] - w2).abs() < 1e-9 * w2, "t={}: ω² {} vs {}", o.time, o.omega[0].powi(2), w2);
+        assert!(
+            (o.omega[0] * o.omega[0] - w2).abs() < 1e-9 * w2,
+            "t={}: ω² {} vs {}",
+            o.time,
+            o.omega[0].powi(2),
+            w2
+        );
     }
     for o in &moving {
         let e = (o.zmp.xy() - o.planned_zmp.xy()).norm();
@@ -251,14 +257,25 @@ fn angular_momentum_rate_shifts_the_representative_point_as_eq_17() {
     // u_x = Σα_z p_x − σ_y/(m(g + z̈)), u_y = Σα_z p_y + σ_x/(m(g + z̈)).
     let sigma = [3.0, -5.0];
     let base = Params::default();
-    let with = Params { angular_momentum_rate: sigma, ..Params::default() };
+    let with = Params {
+        angular_momentum_rate: sigma,
+        ..Params::default()
+    };
     let mut a = Generator::new(base.clone(), Plan::default_plan()).unwrap();
     let mut b = Generator::new(with, Plan::default_plan()).unwrap();
     let input = StepInput::default();
     for _ in 0..3000 {
         let (oa, ob) = (*a.step(&input).unwrap(), *b.step(&input).unwrap());
         let gz = base.mass * (base.gravity + oa.com_acc.z);
-        assert!((ob.planned_zmp.x - oa.planned_zmp.x + sigma[1] / gz).abs() < 1e-12, "t={}", oa.time);
-        assert!((ob.planned_zmp.y - oa.planned_zmp.y - sigma[0] / gz).abs() < 1e-12, "t={}", oa.time);
+        assert!(
+            (ob.planned_zmp.x - oa.planned_zmp.x + sigma[1] / gz).abs() < 1e-12,
+            "t={}",
+            oa.time
+        );
+        assert!(
+            (ob.planned_zmp.y - oa.planned_zmp.y - sigma[0] / gz).abs() < 1e-12,
+            "t={}",
+            oa.time
+        );
     }
 }

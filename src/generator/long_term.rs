@@ -129,7 +129,7 @@ impl LongTerm {
             } else {
                 (d.omega[a] * self.dt).exp()
             };
-        c.e[a] = e;
+            c.e[a] = e;
             c.g[a] = d.u[a] * (e - 1.0);
             c.q[a] = 0.5 * (1.0 - omega_prev[a] / d.omega[a]);
         }
@@ -177,8 +177,12 @@ impl LongTerm {
             let cf = &w[it]; // forward: mix at node P+it, then interval P+it
             let mixb = &w[2 * f - it]; // backward: un-mix at node F−it ...
             let cb = &w[2 * f - it - 1]; // ... then interval F−1−it
-            // The first iteration of each sweep starts at a boundary node: no mixing.
-            let (qf, qn) = if it == 0 { ([0.0; 2], [0.0; 2]) } else { (cf.q, mixb.q) };
+                                         // The first iteration of each sweep starts at a boundary node: no mixing.
+            let (qf, qn) = if it == 0 {
+                ([0.0; 2], [0.0; 2])
+            } else {
+                (cf.q, mixb.q)
+            };
             // Forward lanes mix with (p, q) and rescale m by r; backward lanes un-mix with
             // (p, −q) and keep m (module doc). p = 1 − q, r = 1 − 2q of the node.
             let p = [1.0 - qf[0], 1.0 - qf[1], 1.0 - qn[0], 1.0 - qn[1]];

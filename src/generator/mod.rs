@@ -64,7 +64,9 @@ pub enum StepError {
         value: f64,
     },
     /// A measured normal force pulls (below −contact_threshold along the contact normal).
-    #[error("measured wrench of limb `{limb}`: normal force {value} N pulls on the surface (< −{threshold} N)")]
+    #[error(
+        "measured wrench of limb `{limb}`: normal force {value} N pulls on the surface (< −{threshold} N)"
+    )]
     NegativeNormal {
         /// Limb name.
         limb: &'static str,
@@ -195,7 +197,13 @@ impl Blend {
     /// Re-target from the current value and rate at `t`, arriving at `to` at `t1`.
     fn retarget(&mut self, t: f64, to: f64, t1: f64) {
         let [z, dz, _] = self.at(t);
-        *self = Blend { from: z, rate: dz, to, t0: t, t1: t1.max(t + 1e-3) };
+        *self = Blend {
+            from: z,
+            rate: dz,
+            to,
+            t0: t,
+            t1: t1.max(t + 1e-3),
+        };
     }
 }
 
@@ -264,7 +272,9 @@ fn node_dynamics(p: &Params, s: &PlanSample) -> Result<NodeDynamics, String> {
     let [z, _, zdd] = s.com_z;
     let gz = p.gravity + zdd;
     if !(gz > 0.0) {
-        return Err(format!("CoM vertical acceleration {zdd:.3} m/s² cancels gravity (g + z̈ must be > 0)"));
+        return Err(format!(
+            "CoM vertical acceleration {zdd:.3} m/s² cancels gravity (g + z̈ must be > 0)"
+        ));
     }
     let mut out = NodeDynamics::default();
     let mut rep = [0.0; 2];
@@ -276,7 +286,10 @@ fn node_dynamics(p: &Params, s: &PlanSample) -> Result<NodeDynamics, String> {
         hz[1] += s.alpha[i].y * s.position[i].z;
     }
     let sigma = p.angular_momentum_rate;
-    out.u = [rep[0] - sigma[1] / (p.mass * gz), rep[1] + sigma[0] / (p.mass * gz)];
+    out.u = [
+        rep[0] - sigma[1] / (p.mass * gz),
+        rep[1] + sigma[0] / (p.mass * gz),
+    ];
     for a in 0..2 {
         let h = z - hz[a];
         if !(h >= p.min_pendulum_height) {
@@ -288,7 +301,10 @@ fn node_dynamics(p: &Params, s: &PlanSample) -> Result<NodeDynamics, String> {
         }
         out.omega[a] = (gz / h).sqrt();
         if !(out.omega[a] * p.dt <= 1.0) {
-            return Err(format!("ω·ΔT = {:.3} > 1: control period too long for this pendulum", out.omega[a] * p.dt));
+            return Err(format!(
+                "ω·ΔT = {:.3} > 1: control period too long for this pendulum",
+                out.omega[a] * p.dt
+            ));
         }
     }
     Ok(out)
@@ -296,7 +312,12 @@ fn node_dynamics(p: &Params, s: &PlanSample) -> Result<NodeDynamics, String> {
 
 fn dyn_err(plan: &Plan, phase: usize, time: f64, message: String) -> GeneratorError {
     let line = plan.phases.get(phase).map_or(0, |p| p.line);
-    GeneratorError::Dynamics { phase, line, time, message }
+    GeneratorError::Dynamics {
+        phase,
+        line,
+        time,
+        message,
+    }
 }
 
 /// Check the pendulum of eq. 18 is well defined on every ΔT sample of the plan.
@@ -335,7 +356,10 @@ impl Generator {
         let d0 = node_dynamics(&params, &s0).map_err(|m| dyn_err(&plan, 0, 0.0, m))?;
         let long = LongTerm::new(params.preview_steps, params.dt, d0);
         let short = [ShortTermAxis::new(d0.u[0]), ShortTermAxis::new(d0.u[1])];
-        let settings = distribution::DistributionSettings { friction: params.friction, ..Default::default() };
+        let settings = distribution::DistributionSettings {
+            friction: params.friction,
+            ..Default::default()
+        };
         // Params::validate has checked the friction coefficient, the only setting taken from it.
         let distributor = distribution::Distributor::new(settings).map_err(|e| ParamError::OutOfRange {
             field: "friction",
@@ -395,7 +419,11 @@ impl Generator {
             .iter()
             .rev()
             .chain(ph[j..].iter())
-            .find_map(|p| p.contacts[i].as_ref().map(|c| c.position + c.normal * PARK_HEIGHT))
+            .find_map(|p| {
+                p.contacts[i]
+                    .as_ref()
+                    .map(|c| c.position + c.normal * PARK_HEIGHT)
+            })
             .unwrap_or_default()
     }
 
@@ -444,7 +472,11 @@ impl Generator {
         self.params.validate_change(&params)?;
         let sigma_changed = params.angular_momentum_rate != self.params.angular_momentum_rate;
         if let Err(e) = self.distributor.set_friction(params.friction) {
-            return Err(ParamError::OutOfRange { field: "friction", value: params.friction, message: e.static_message() });
+            return Err(ParamError::OutOfRange {
+                field: "friction",
+                value: params.friction,
+                message: e.static_message(),
+            });
         }
         self.params = params;
         for s in &mut self.short {
@@ -473,9 +505,19 @@ impl Generator {
         self.current = 0;
         self.hint_now = 0;
         self.hint_front = 0;
-        self.contact = ContactState { count: self.contact.count, detected: self.contact.detected, ..Default::default() };
+        self.contact = ContactState {
+            count: self.contact.count,
+            detected: self.contact.detected,
+            ..Default::default()
+        };
         let to = self.last_mod.com_height_offset;
-        self.height = Blend { from: z - z_new[0], rate: dz - z_new[1], to, t0: t, t1: t + HEIGHT_BLEND_TIME };
+        self.height = Blend {
+            from: z - z_new[0],
+            rate: dz - z_new[1],
+            to,
+            t0: t,
+            t1: t + HEIGHT_BLEND_TIME,
+        };
         self.swing_phase = [NO_PHASE; LIMB_COUNT];
         self.refresh_future();
         self.output = self.make_output();
@@ -529,7 +571,12 @@ impl Generator {
         let dt = self.params.dt;
         let poles = self.params.short_term_poles;
         for (a, axis) in self.short.iter_mut().enumerate() {
-            let r = Reference { x0: lt.x0[a], u: [lt.u0[a], lt.u1[a]], omega: lt.omega0[a], e: lt.e0[a] };
+            let r = Reference {
+                x0: lt.x0[a],
+                u: [lt.u0[a], lt.u1[a]],
+                omega: lt.omega0[a],
+                e: lt.e0[a],
+            };
             axis.step(&r, dt, poles);
         }
         self.cycle += 1;
@@ -547,12 +594,18 @@ impl Generator {
     }
 
     fn validate_input(&self, input: &StepInput) -> Result<(), StepError> {
-        const NAMES: [&str; 6] = ["force.x", "force.y", "force.z", "moment.x", "moment.y", "moment.z"];
+        const NAMES: [&str; 6] = [
+            "force.x", "force.y", "force.z", "moment.x", "moment.y", "moment.z",
+        ];
         for l in limb::Limb::ALL {
             let w = &input.wrench[l.index()];
             for (k, v) in w.force.iter().chain(w.moment.iter()).enumerate() {
                 if !v.is_finite() {
-                    return Err(StepError::NonFinite { limb: l.plan_name(), component: NAMES[k], value: *v });
+                    return Err(StepError::NonFinite {
+                        limb: l.plan_name(),
+                        component: NAMES[k],
+                        value: *v,
+                    });
                 }
             }
             if input.contact_sensing {
@@ -586,7 +639,11 @@ impl Generator {
     /// Normal of limb `i`'s current contact, or of its next one while it swings.
     fn contact_normal(&self, i: usize) -> Vector3<f64> {
         let ph = &self.plan.phases;
-        ph[self.current..].iter().chain(ph[..self.current].iter().rev()).find_map(|p| p.contacts[i].as_ref().map(|c| c.normal)).unwrap_or(Vector3::z())
+        ph[self.current..]
+            .iter()
+            .chain(ph[..self.current].iter().rev())
+            .find_map(|p| p.contacts[i].as_ref().map(|c| c.normal))
+            .unwrap_or(Vector3::z())
     }
 
     /// Debounced contact detection from the measured normal forces (§III-C).
@@ -599,7 +656,11 @@ impl Generator {
         for i in 0..LIMB_COUNT {
             let fnorm = input.wrench[i].force.dot(&self.contact_normal(i));
             let c = &mut self.contact;
-            c.count[i] = if fnorm > self.params.contact_threshold { c.count[i].saturating_add(1) } else { 0 };
+            c.count[i] = if fnorm > self.params.contact_threshold {
+                c.count[i].saturating_add(1)
+            } else {
+                0
+            };
             c.detected[i] = c.count[i] >= need;
         }
     }
@@ -696,7 +757,9 @@ impl Generator {
     fn finish_landing(&mut self, j: usize, landing: &[bool; LIMB_COUNT]) -> bool {
         let mut moved = false;
         for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
-            let Some(c) = &self.plan.phases[j + 1].contacts[i] else { continue };
+            let Some(c) = &self.plan.phases[j + 1].contacts[i] else {
+                continue;
+            };
             let err = (self.contact.landing_pos[i] - c.position).dot(&c.normal);
             self.contact.height_error[i] = err * c.normal.z;
             if err.abs() > 1e-12 {
@@ -713,11 +776,16 @@ impl Generator {
         if moved {
             let next = &self.plan.phases[j + 1];
             let target: f64 = (0..LIMB_COUNT)
-                .filter_map(|i| next.contacts[i].as_ref().map(|c| c.ratio.z * self.contact.height_error[i]))
+                .filter_map(|i| {
+                    next.contacts[i]
+                        .as_ref()
+                        .map(|c| c.ratio.z * self.contact.height_error[i])
+                })
                 .sum();
             let t = self.time();
             let t1 = self.origin + self.timeline.end(j + 1);
-            self.height.retarget(t, target + self.last_mod.com_height_offset, t1);
+            self.height
+                .retarget(t, target + self.last_mod.com_height_offset, t1);
         }
         moved
     }
@@ -741,7 +809,9 @@ impl Generator {
         let d_land = m.next_landing_offset - last.next_landing_offset;
         if d_land != Vector3::zeros() {
             // The next landing: the first phase from now whose end has landing limbs.
-            if let Some(jl) = (j..self.plan.phases.len()).find(|&k| landing_limbs(&self.plan, k).iter().any(|&l| l)) {
+            if let Some(jl) =
+                (j..self.plan.phases.len()).find(|&k| landing_limbs(&self.plan, k).iter().any(|&l| l))
+            {
                 let landing = landing_limbs(&self.plan, jl);
                 for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
                     for p in self.plan.phases[jl + 1..].iter_mut() {
@@ -782,9 +852,15 @@ impl Generator {
         for i in 0..LIMB_COUNT {
             let r = if let Some(c) = &self.plan.phases[j].contacts[i] {
                 self.swing_phase[i] = j;
-                LimbRef { position: c.position, velocity: Vector3::zeros() }
+                LimbRef {
+                    position: c.position,
+                    velocity: Vector3::zeros(),
+                }
             } else if self.contact.landed[i] {
-                LimbRef { position: self.contact.landing_pos[i], velocity: Vector3::zeros() }
+                LimbRef {
+                    position: self.contact.landing_pos[i],
+                    velocity: Vector3::zeros(),
+                }
             } else {
                 if self.swing_phase[i] != j {
                     self.swing[i] = self.plan_swing(i, j, t);
@@ -808,12 +884,28 @@ impl Generator {
         if let Some(c) = self.plan.phases.get(j + 1).and_then(|p| p.contacts[i].as_ref()) {
             let (t_a, t_nom, _) = self.phase_limits(j);
             let arrive = t_a.max(t0 + MIN_TRANSFER_TIME);
-            let target = SwingTarget { point: c.position, normal: c.normal, landing: Some((arrive, t_nom)), arrive, lift };
+            let target = SwingTarget {
+                point: c.position,
+                normal: c.normal,
+                landing: Some((arrive, t_nom)),
+                arrive,
+                lift,
+            };
             return Swing { anchor, t0, target };
         }
         let point = self.rest_position(i, j);
         let arrive = (self.origin + self.timeline.end(j)).max(t0 + MIN_TRANSFER_TIME);
-        Swing { anchor, t0, target: SwingTarget { point, normal: Vector3::z(), landing: None, arrive, lift } }
+        Swing {
+            anchor,
+            t0,
+            target: SwingTarget {
+                point,
+                normal: Vector3::z(),
+                landing: None,
+                arrive,
+                lift,
+            },
+        }
     }
 
     fn make_output(&mut self) -> Output {

@@ -52,7 +52,10 @@ impl Swing {
                 position: self.target.point + self.target.normal * (speed * (t_nom - t_a)),
                 velocity: -self.target.normal * speed,
             },
-            None => LimbRef { position: self.target.point, velocity: Vector3::zeros() },
+            None => LimbRef {
+                position: self.target.point,
+                velocity: Vector3::zeros(),
+            },
         }
     }
 
@@ -72,10 +75,21 @@ impl Swing {
         let s = ((t - self.t0) / d).clamp(0.0, 1.0);
         let e = self.end_state(speed);
         let (s2, s3) = (s * s, s * s * s);
-        let (h00, h10, h01, h11) = (2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2, s3 - s2);
-        let (d00, d10, d01, d11) = (6.0 * s2 - 6.0 * s, 3.0 * s2 - 4.0 * s + 1.0, -6.0 * s2 + 6.0 * s, 3.0 * s2 - 2.0 * s);
+        let (h00, h10, h01, h11) = (
+            2.0 * s3 - 3.0 * s2 + 1.0,
+            s3 - 2.0 * s2 + s,
+            -2.0 * s3 + 3.0 * s2,
+            s3 - s2,
+        );
+        let (d00, d10, d01, d11) = (
+            6.0 * s2 - 6.0 * s,
+            3.0 * s2 - 4.0 * s + 1.0,
+            -6.0 * s2 + 6.0 * s,
+            3.0 * s2 - 2.0 * s,
+        );
         let a = &self.anchor;
-        let mut position = a.position * h00 + a.velocity * (d * h10) + e.position * h01 + e.velocity * (d * h11);
+        let mut position =
+            a.position * h00 + a.velocity * (d * h10) + e.position * h01 + e.velocity * (d * h11);
         let mut velocity = (a.position * d00 + e.position * d01) / d + a.velocity * d10 + e.velocity * d11;
         let bump = 16.0 * s2 * (1.0 - s) * (1.0 - s);
         let dbump = 32.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / d;

@@ -29,7 +29,11 @@ pub fn biped_toml(ss: f64, ds: f64, steps: usize, len: f64) -> String {
             xl = if last { xr } else { xr + len };
         }
         let d = if last { 3.0 } else { ds };
-        s += &format!("[[phase]]\nduration = {d}\nmin = {}\nmax = {}\n", (d - 0.2f64).max(0.05), d + 0.2);
+        s += &format!(
+            "[[phase]]\nduration = {d}\nmin = {}\nmax = {}\n",
+            (d - 0.2f64).max(0.05),
+            d + 0.2
+        );
         s += &foot("left_foot", xl, 0.1, 0.5);
         s += &foot("right_foot", xr, -0.1, 0.5);
     }
@@ -57,7 +61,10 @@ impl<F: Fn(Limb, usize, f64) -> bool> Scripted<F> {
         let j = o.phase;
         let tl = self.gen.timeline();
         let t_in = self.gen.time() - self.gen.plan_origin() - tl.start(j);
-        let mut input = StepInput { contact_sensing: true, ..StepInput::default() };
+        let mut input = StepInput {
+            contact_sensing: true,
+            ..StepInput::default()
+        };
         for l in Limb::ALL {
             let i = l.index();
             let on = o.limbs[i].in_contact || (self.lands_after(j, i) && (self.landing)(l, j, t_in));
@@ -98,18 +105,27 @@ impl<F: Fn(Limb, usize, f64) -> bool> Scripted<F> {
 
 /// Largest velocity change of the CoM between consecutive cycles [m/s].
 pub fn max_dv(out: &[Output]) -> f64 {
-    out.windows(2).map(|w| (w[1].com_vel - w[0].com_vel).norm()).fold(0.0, f64::max)
+    out.windows(2)
+        .map(|w| (w[1].com_vel - w[0].com_vel).norm())
+        .fold(0.0, f64::max)
 }
 
 /// Largest position change of the CoM between consecutive cycles [m].
 pub fn max_dx(out: &[Output]) -> f64 {
-    out.windows(2).map(|w| (w[1].com - w[0].com).norm()).fold(0.0, f64::max)
+    out.windows(2)
+        .map(|w| (w[1].com - w[0].com).norm())
+        .fold(0.0, f64::max)
 }
 
 /// Every output is finite.
 pub fn all_finite(out: &[Output]) -> bool {
     out.iter().all(|o| {
-        o.com.iter().chain(o.com_vel.iter()).chain(o.zmp.iter()).chain(o.feasible_zmp.iter()).all(|v| v.is_finite())
+        o.com
+            .iter()
+            .chain(o.com_vel.iter())
+            .chain(o.zmp.iter())
+            .chain(o.feasible_zmp.iter())
+            .all(|v| v.is_finite())
             && (0..LIMB_COUNT).all(|i| o.limbs[i].position.iter().all(|v| v.is_finite()))
     })
 }
