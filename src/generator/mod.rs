@@ -496,9 +496,8 @@ impl Generator {
         let timeline = Timeline::nominal(&plan);
         check_dynamics(&self.params, &plan, &timeline)?;
         let t = self.time();
-        let mut hint = 0;
-        let z_new = height::height_at_hint(&plan, &timeline, 0.0, &mut hint);
-        let [z, dz, _] = [self.output.com.z, self.output.com_vel.z, 0.0];
+        let z_new = height::height_at(&plan, &timeline, 0.0);
+        let (z, dz) = (self.output.com.z, self.output.com_vel.z);
         self.plan = plan;
         self.timeline = timeline;
         self.origin = t;
