@@ -4,21 +4,34 @@ use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::Plan;
 use multicontact_com::generator::{Generator, StepInput};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+std::thread_local! {
+    // Per thread: the test harness's own threads allocate while a test runs.
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // `try_with`: no counting during thread teardown.
+    let _ = ALLOCS.try_with(|a| a.set(a.get() + 1));
+}
+
+fn allocs() -> usize {
+    ALLOCS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(p, l, n) }
     }
 }
@@ -46,9 +59,9 @@ fn run(sensing: bool) -> (usize, usize, usize, usize) {
         for i in 0..4 {
             input.wrench[i].force.z = if o.limbs[i].in_contact { 200.0 } else { 0.0 };
         }
-        let before = ALLOCS.load(Ordering::SeqCst);
+        let before = allocs();
         let status = gen.step(&input).unwrap().qp_status;
-        let n = ALLOCS.load(Ordering::SeqCst) - before;
+        let n = allocs() - before;
         if status == 0 {
             plain += 1;
             a_plain += n;
