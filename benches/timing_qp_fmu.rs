@@ -53,31 +53,36 @@ fn timing(c: &mut Criterion) {
             black_box(g.step(&i).unwrap().com.x)
         })
     });
-    // A cycle in which the timeline changes (a late contact: the phase is extended by ΔT and
-    // every future window node is recomputed).
+    // Cycles in which the timeline changes without a QP: a late contact extends the phase
+    // by ΔT (window shifted when the plan allows it, else re-sampled). The walk runs with
+    // contact sensing and no landing ever reported; only those cycles are timed.
     let mut late = Generator::new(Params::default(), Plan::default_plan()).unwrap();
     let mut input = StepInput {
         contact_sensing: true,
         ..StepInput::default()
     };
-    loop {
-        let o = *late.output();
-        for i in 0..4 {
-            input.wrench[i].force.z = if o.limbs[i].in_contact { 200.0 } else { 0.0 };
-        }
-        let mut probe = late.clone();
-        let shifted = probe.step(&input).unwrap().timing_shift != o.timing_shift;
-        if shifted && probe.output().qp_status == 0 {
-            break;
-        }
-        late.step(&input).unwrap();
-    }
-    group.bench_function("timeline_change_cycle", |b| {
-        b.iter_batched(
-            || late.clone(),
-            |mut g| black_box(g.step(&input).unwrap().com.x),
-            BatchSize::SmallInput,
-        )
+    group.bench_function("extension_cycle", |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            let mut n = 0;
+            while n < iters {
+                if late.time() > 25.0 {
+                    late = Generator::new(Params::default(), Plan::default_plan()).unwrap();
+                }
+                let o = *late.output();
+                for i in 0..4 {
+                    input.wrench[i].force.z = if o.limbs[i].in_contact { 200.0 } else { 0.0 };
+                }
+                let start = std::time::Instant::now();
+                let r = *late.step(&input).unwrap();
+                let dt = start.elapsed();
+                if (r.timing_shift - o.timing_shift - 0.005).abs() < 1e-12 && r.qp_status == 0 {
+                    total += dt;
+                    n += 1;
+                }
+            }
+            total
+        })
     });
     group.finish();
 }

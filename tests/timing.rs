@@ -222,3 +222,44 @@ fn trot_phase_ends_only_when_both_swing_limbs_have_landed() {
     assert_eq!(s.out.last().unwrap().missed_contacts, 0);
     assert!(max_dv(&s.out) <= A_MAX * DT);
 }
+
+#[test]
+fn window_stays_equal_to_the_shifted_plan_through_extensions_and_landings() {
+    // Late contacts (Fig. 8(c)) on the default plan, which also changes the CoM height: after
+    // every cycle the cached window must equal the plan re-sampled with the shifted timeline,
+    // whether it was shifted (flat height, constant ratio) or re-sampled.
+    let plan = Plan::default_plan();
+    let durations: Vec<f64> = plan.phases.iter().map(|p| p.duration).collect();
+    let mut s = Scripted::new(plan, params(), move |_l, j, t_in| {
+        t_in >= durations[j] + 0.1 - 1e-9
+    });
+    let mut extensions = 0;
+    while s.gen.time() < 20.0 {
+        let before = s.gen.output().timing_shift;
+        let o = s.step();
+        if (o.timing_shift - before - DT).abs() < 1e-12 {
+            extensions += 1;
+        }
+        let fresh = s.gen.resampled_window();
+        for (i, d) in fresh.iter().enumerate() {
+            let w = s.gen.window_node(i as isize);
+            for a in 0..2 {
+                assert!(
+                    (w.u[a] - d.u[a]).abs() < 1e-12,
+                    "t={} node {i}: u {} vs {}",
+                    o.time,
+                    w.u[a],
+                    d.u[a]
+                );
+                assert!(
+                    (w.omega[a] - d.omega[a]).abs() < 1e-12,
+                    "t={} node {i}: ω {} vs {}",
+                    o.time,
+                    w.omega[a],
+                    d.omega[a]
+                );
+            }
+        }
+    }
+    assert!(extensions > 100, "only {extensions} extension cycles");
+}

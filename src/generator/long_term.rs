@@ -151,6 +151,34 @@ impl LongTerm {
         self.write(ring, d, prev);
     }
 
+    /// Delay the window nodes `from..=F` by `by` nodes: node i takes the data of node
+    /// i − `by` (its mixing coefficient stays valid when node i − 1 moved too). Used when
+    /// every later phase of the plan shifts by `by`·ΔT; the caller re-sets the nodes before
+    /// `from` that changed and node `from` itself (its predecessor changed).
+    pub fn shift_nodes(&mut self, from: isize, by: usize) {
+        let f = self.f as isize;
+        let lo = from.max(by as isize - f);
+        if lo > f {
+            return;
+        }
+        // The window is one contiguous run of the doubled buffer: move it there, then bring
+        // the mirror copies of the moved slots up to date.
+        let (a, b, src) = (self.pos(lo), self.pos(f), self.pos(lo - by as isize));
+        self.nodes.copy_within(src..=src + (b - a), a);
+        self.coefs.copy_within(src..=src + (b - a), a);
+        let n = self.n;
+        if a < n {
+            let e = b.min(n - 1);
+            self.nodes.copy_within(a..=e, a + n);
+            self.coefs.copy_within(a..=e, a + n);
+        }
+        if b >= n {
+            let s = a.max(n);
+            self.nodes.copy_within(s..=b, s - n);
+            self.coefs.copy_within(s..=b, s - n);
+        }
+    }
+
     /// Slide the window one step: node −F is dropped, `front` becomes node F.
     pub fn push(&mut self, front: NodeDynamics) {
         let prev = self.node(self.f as isize).omega;

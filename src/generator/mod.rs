@@ -216,6 +216,30 @@ pub const MIN_TRANSFER_TIME: f64 = 0.15;
 const EPS: f64 = 1e-9;
 const NO_PHASE: usize = usize::MAX;
 
+/// What the contact-timing adjustment changed in one cycle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum TimelineChange {
+    None,
+    /// Only the end of `phase` moved later, from `old_end` to `new_end` (a late contact):
+    /// every later phase shifts rigidly, so the window can be shifted instead of re-sampled.
+    Extended {
+        phase: usize,
+        old_end: f64,
+        new_end: f64,
+    },
+    /// Anything else (an early end, a landing that moved contacts, a missed contact).
+    Other,
+}
+
+impl TimelineChange {
+    fn and(self, other: TimelineChange) -> TimelineChange {
+        match (self, other) {
+            (TimelineChange::None, x) | (x, TimelineChange::None) => x,
+            _ => TimelineChange::Other,
+        }
+    }
+}
+
 /// Contact detection and timing-adjustment state of the current phase (§III-C).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 struct ContactState {
@@ -457,6 +481,12 @@ impl Generator {
         self.cycle as f64 * self.params.dt
     }
 
+    /// Time of window node `i` (relative to now), computed one way everywhere so that a node
+    /// at a discontinuity of the plan (a height waypoint) is always sampled on the same side.
+    fn node_time(&self, i: isize) -> f64 {
+        (self.cycle as i64 + i as i64) as f64 * self.params.dt
+    }
+
     /// Dynamics of window node `i` ∈ −F..=F relative to the current time (for tests and tools).
     pub fn window_node(&self, i: isize) -> NodeDynamics {
         self.long.node(i)
@@ -540,11 +570,9 @@ impl Generator {
 
     /// Recompute window nodes 0..=F from the plan and timeline (after a change) and re-solve.
     fn refresh_future(&mut self) {
-        let dt = self.params.dt;
-        let t0 = self.time();
         let mut hint = self.hint_now;
         for i in 0..=self.params.preview_steps as isize {
-            let s = self.sample(t0 + i as f64 * dt, &mut hint);
+            let s = self.sample(self.node_time(i), &mut hint);
             // A sample that gives no valid pendulum (only possible through online height
             // offsets) keeps the previous node.
             if let Ok(d) = node_dynamics(&self.params, &s) {
@@ -559,10 +587,18 @@ impl Generator {
     pub fn step(&mut self, input: &StepInput) -> Result<&Output, StepError> {
         self.validate_input(input)?;
         // Everything below is infallible: the input was the only thing that could be wrong.
-        let mut changed = self.apply_modification(&input.modification);
+        let modified = self.apply_modification(&input.modification);
         self.detect_contacts(input);
-        changed |= self.adjust_timing(input.contact_sensing);
-        if changed {
+        let change = self.adjust_timing(input.contact_sensing);
+        let shifted = match change {
+            TimelineChange::Extended {
+                phase,
+                old_end,
+                new_end,
+            } if !modified => self.shift_window(phase, old_end, new_end),
+            _ => false,
+        };
+        if (modified || change != TimelineChange::None) && !shifted {
             self.swing_phase = [NO_PHASE; LIMB_COUNT];
             self.refresh_future();
         }
@@ -580,9 +616,8 @@ impl Generator {
         }
         self.cycle += 1;
         let f = self.params.preview_steps;
-        let t_front = (self.cycle + f as u64) as f64 * dt;
         let mut hint = self.hint_front;
-        let s = self.sample(t_front, &mut hint);
+        let s = self.sample(self.node_time(f as isize), &mut hint);
         self.hint_front = hint;
         // check_dynamics proved every sample valid; past the plan the end state holds.
         let d = node_dynamics(&self.params, &s).unwrap_or(self.long.node(f as isize));
@@ -676,11 +711,18 @@ impl Generator {
         )
     }
 
-    /// Contact-timing adjustment (§III-C). Returns true when the timeline changed.
-    fn adjust_timing(&mut self, sensing: bool) -> bool {
+    /// Contact-timing adjustment (§III-C). Returns what changed in the timeline and plan.
+    fn adjust_timing(&mut self, sensing: bool) -> TimelineChange {
         let t = self.time();
         let dt = self.params.dt;
-        let mut changed = false;
+        let mut changed = TimelineChange::None;
+        let other = |moved: bool| {
+            if moved {
+                TimelineChange::Other
+            } else {
+                TimelineChange::None
+            }
+        };
         while self.current + 1 < self.plan.phases.len() {
             let j = self.current;
             let end = self.origin + self.timeline.end(j);
@@ -692,7 +734,8 @@ impl Generator {
                         for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
                             self.contact.landing_pos[i] = self.limb_ref[i].position;
                         }
-                        changed |= self.finish_landing(j, &landing);
+                        let moved = self.finish_landing(j, &landing);
+                        changed = changed.and(other(moved));
                     }
                     self.enter_phase(j + 1);
                     continue;
@@ -719,10 +762,11 @@ impl Generator {
                 if (new_end - end).abs() > EPS {
                     self.shift += new_end - end;
                     self.timeline.set_end(j, new_end - self.origin);
-                    changed = true;
+                    changed = TimelineChange::Other;
                 }
                 if t >= new_end - EPS {
-                    changed |= self.finish_landing(j, &landing);
+                    let moved = self.finish_landing(j, &landing);
+                    changed = changed.and(other(moved));
                     self.enter_phase(j + 1);
                     continue;
                 }
@@ -736,7 +780,11 @@ impl Generator {
                 let new_end = (t + dt).min(t_max);
                 self.shift += new_end - end;
                 self.timeline.set_end(j, new_end - self.origin);
-                changed = true;
+                changed = changed.and(TimelineChange::Extended {
+                    phase: j,
+                    old_end: end,
+                    new_end,
+                });
                 break;
             }
             // Maximum reached without contact: report and move on, landing where the limb is.
@@ -744,10 +792,67 @@ impl Generator {
             for i in (0..LIMB_COUNT).filter(|&i| landing[i] && !self.contact.landed[i]) {
                 self.contact.landing_pos[i] = self.limb_ref[i].position;
             }
-            changed |= self.finish_landing(j, &landing);
+            let moved = self.finish_landing(j, &landing);
+            changed = changed.and(other(moved));
             self.enter_phase(j + 1);
         }
         changed
+    }
+
+    /// Fast path of a late-contact extension (§III-C): phase `j` now ends at `new_end`
+    /// instead of `old_end` and every later phase is delayed by the same whole number of
+    /// cycles, so the window nodes after `new_end` are the old ones moved by that many nodes.
+    /// Exact when phase `j` has a constant ratio, its CoM-height segment is flat and no
+    /// online height blend is running; otherwise returns false and the caller re-samples.
+    fn shift_window(&mut self, j: usize, old_end: f64, new_end: f64) -> bool {
+        let dt = self.params.dt;
+        let now = self.time();
+        let steps = ((new_end - old_end) / dt).round();
+        if steps < 1.0 || ((new_end - old_end) - steps * dt).abs() > 1e-9 || self.height.t1 > now {
+            return false;
+        }
+        let target = ratio::target_ratios(&self.plan, j);
+        if ratio::boundary_ratios(&self.plan, j) != target
+            || ratio::boundary_ratios(&self.plan, j + 1) != target
+        {
+            return false;
+        }
+        let ph = &self.plan.phases;
+        let (before, after) = self.timeline.waypoints_around(&self.plan, j);
+        let z_before = before
+            .and_then(|k| ph[k].com_height)
+            .unwrap_or(self.plan.initial_com_height);
+        let z_after = after.and_then(|k| ph[k].com_height).unwrap_or(z_before);
+        if z_before.to_bits() != z_after.to_bits() {
+            return false;
+        }
+        let f = self.params.preview_steps as isize;
+        let first = |t: f64| (((t - now) / dt) - 1e-9).ceil().max(0.0) as isize;
+        let (i_old, i_new) = (first(old_end), first(new_end));
+        self.long.shift_nodes(i_new, steps as usize);
+        // Nodes now inside the extension were the start of phase j+1: sample them again,
+        // then re-set the first moved node, whose predecessor changed.
+        let mut hint = j;
+        for i in i_old..=i_new.min(f) {
+            let s = self.sample(self.node_time(i), &mut hint);
+            if let Ok(d) = node_dynamics(&self.params, &s) {
+                self.long.set_node(i, d);
+            }
+        }
+        self.lt = self.long.solve();
+        true
+    }
+
+    /// The window nodes 0..=F sampled afresh from the plan and timeline in force: what the
+    /// cached window must equal (for tests and tools; allocates).
+    pub fn resampled_window(&self) -> Vec<NodeDynamics> {
+        let mut hint = self.hint_now;
+        (0..=self.params.preview_steps as isize)
+            .map(|i| {
+                let s = self.sample(self.node_time(i), &mut hint);
+                node_dynamics(&self.params, &s).unwrap_or_default()
+            })
+            .collect()
     }
 
     /// Landings at the end of phase `j`: the contacts of the landed limbs move (along the
