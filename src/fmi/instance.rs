@@ -1047,19 +1047,31 @@ impl Instance {
         Ok(())
     }
 
+    /// Common start of every `fmi2Set*`: the call-sequence check, the argument check and the
+    /// value references (known, of type `ty`, settable in this state), in that order.
+    fn begin_set<'v, T>(
+        &self,
+        call: Call,
+        vr: Arg<&'v [u32]>,
+        values: Arg<T>,
+        ty: VarType,
+    ) -> Result<(&'v [u32], T), Status> {
+        self.enter(call)?;
+        let (vr, values) = match (vr, values) {
+            (Ok(v), Ok(x)) => (v, x),
+            (Err(e), _) | (_, Err(e)) => return Err(self.fail(call, e)),
+        };
+        self.resolve_set(call, vr, ty)?;
+        Ok((vr, values))
+    }
+
     /// `fmi2SetReal`: all or nothing.
     pub fn set_real(&mut self, vr: Arg<&[u32]>, values: Arg<&[f64]>) -> Status {
         let call = Call::SetReal;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
-        let (vr, values) = match (vr, values) {
-            (Ok(v), Ok(x)) => (v, x),
-            (Err(e), _) | (_, Err(e)) => return self.fail(call, e),
+        let (vr, values) = match self.begin_set(call, vr, values, VarType::Real) {
+            Ok(args) => args,
+            Err(s) => return s,
         };
-        if let Err(s) = self.resolve_set(call, vr, VarType::Real) {
-            return s;
-        }
         let mut params = self.model.params;
         let mut inputs = self.model.inputs;
         for (r, x) in vr.iter().zip(values) {
@@ -1079,16 +1091,10 @@ impl Instance {
     /// `fmi2SetInteger`.
     pub fn set_integer(&mut self, vr: Arg<&[u32]>, values: Arg<&[i32]>) -> Status {
         let call = Call::SetInteger;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
-        let (vr, values) = match (vr, values) {
-            (Ok(v), Ok(x)) => (v, x),
-            (Err(e), _) | (_, Err(e)) => return self.fail(call, e),
+        let (vr, values) = match self.begin_set(call, vr, values, VarType::Integer) {
+            Ok(args) => args,
+            Err(s) => return s,
         };
-        if let Err(s) = self.resolve_set(call, vr, VarType::Integer) {
-            return s;
-        }
         let mut params = self.model.params;
         for (r, x) in vr.iter().zip(values) {
             if self.table.by_vr(*r).map(|v| v.access) == Some(Access::ContactDebounce) {
@@ -1104,16 +1110,10 @@ impl Instance {
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vr: Arg<&[u32]>, values: Arg<&[fmi2::fmi2Boolean]>) -> Status {
         let call = Call::SetBoolean;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
-        let (vr, values) = match (vr, values) {
-            (Ok(v), Ok(x)) => (v, x),
-            (Err(e), _) | (_, Err(e)) => return self.fail(call, e),
+        let (vr, values) = match self.begin_set(call, vr, values, VarType::Boolean) {
+            Ok(args) => args,
+            Err(s) => return s,
         };
-        if let Err(s) = self.resolve_set(call, vr, VarType::Boolean) {
-            return s;
-        }
         for (r, x) in vr.iter().zip(values) {
             if self.table.by_vr(*r).map(|v| v.access) == Some(Access::ContactSensing) {
                 // Only enters the per-cycle input: no validation, no rebuild needed.
@@ -1128,16 +1128,11 @@ impl Instance {
     /// and on any error the old plan keeps running.
     pub fn set_string(&mut self, vr: Arg<&[u32]>, values: Arg<Vec<Option<&CStr>>>) -> Status {
         let call = Call::SetString;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
-        let (vr, values) = match (vr, values) {
-            (Ok(v), Ok(x)) => (v, x),
-            (Err(e), _) | (_, Err(e)) => return self.fail(call, e),
+        // `plan` is the only String variable: resolve_set has checked every reference is it.
+        let (_, values) = match self.begin_set(call, vr, values, VarType::String) {
+            Ok(args) => args,
+            Err(s) => return s,
         };
-        if let Err(s) = self.resolve_set(call, vr, VarType::String) {
-            return s;
-        }
         let mut new_plan = None;
         for (i, x) in values.iter().enumerate() {
             match x {
