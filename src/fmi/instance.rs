@@ -829,25 +829,29 @@ impl Instance {
 
     // ---- get ---------------------------------------------------------------------
 
+    /// The variable of value reference `r`, which must exist and be of type `ty`.
+    fn lookup(&self, call: Call, r: u32, ty: VarType) -> Result<&'static Variable, Status> {
+        let Some(v) = self.table.by_vr(r) else {
+            return Err(self.fail(call, format!("unknown value reference {r}")));
+        };
+        if v.ty != ty {
+            let msg = format!(
+                "value reference {r} is {} variable `{}`, not {}",
+                v.ty.xml(),
+                v.name,
+                ty.xml()
+            );
+            return Err(self.fail(call, msg));
+        }
+        Ok(v)
+    }
+
     /// Resolve value references for a getter: checks existence and type, and builds the
     /// generator when outputs are asked for during initialization.
     fn resolve_get(&mut self, call: Call, vr: &[u32], ty: VarType) -> Result<(), Status> {
         let mut wants_output = false;
         for &r in vr {
-            let Some(v) = self.table.by_vr(r) else {
-                return Err(self.fail(call, format!("unknown value reference {r}")));
-            };
-            if v.ty != ty {
-                return Err(self.fail(
-                    call,
-                    format!(
-                        "value reference {r} is {} variable `{}`, not {}",
-                        v.ty.xml(),
-                        v.name,
-                        ty.xml()
-                    ),
-                ));
-            }
+            let v = self.lookup(call, r, ty)?;
             wants_output |= v.causality == Causality::Output;
         }
         if wants_output {
@@ -992,20 +996,7 @@ impl Instance {
     /// Check every value reference of a setter before anything changes.
     fn resolve_set(&self, call: Call, vr: &[u32], ty: VarType) -> Result<(), Status> {
         for &r in vr {
-            let Some(v) = self.table.by_vr(r) else {
-                return Err(self.fail(call, format!("unknown value reference {r}")));
-            };
-            if v.ty != ty {
-                return Err(self.fail(
-                    call,
-                    format!(
-                        "value reference {r} is {} variable `{}`, not {}",
-                        v.ty.xml(),
-                        v.name,
-                        ty.xml()
-                    ),
-                ));
-            }
+            let v = self.lookup(call, r, ty)?;
             if v.causality == Causality::Output {
                 return Err(self.fail(
                     call,
