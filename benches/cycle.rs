@@ -31,6 +31,7 @@ mod walk;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode};
 use mpc_clarabel::CondensedMpc;
+use multicontact_com::generator::distribution::QpStatus;
 use multicontact_com::generator::long_term::{LongTerm, NodeDynamics};
 use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::Plan;
@@ -90,7 +91,7 @@ fn generator(c: &mut Criterion) {
         let mut probe = warm.clone();
         let (mut cycles, mut qp) = (0u64, 0u64);
         while probe.output().cycle < last {
-            qp += (probe.step(&input).expect("step").qp_status != 0) as u64;
+            qp += (probe.step(&input).expect("step").qp_status != QpStatus::NotNeeded) as u64;
             cycles += 1;
         }
         println!(

@@ -3,6 +3,7 @@
 //! core `Generator::step`.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::distribution::{DistributionSettings, Distributor};
 use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::{Contact, Plan};
@@ -58,7 +59,7 @@ fn timing(c: &mut Criterion) {
             let i = sensed(&g);
             let o = g.step(&i).unwrap();
             cycles += 1;
-            qp_cycles += (o.qp_status != 0) as u64;
+            qp_cycles += (qp_status_code(&o.qp_status) != 0) as u64;
             black_box(o.com.x)
         })
     });
@@ -90,7 +91,8 @@ fn timing(c: &mut Criterion) {
                     let start = std::time::Instant::now();
                     let r = *late.step(&input).unwrap();
                     let dt = start.elapsed();
-                    let extended = (r.timing_shift - before - 0.005).abs() < 1e-12 && r.qp_status == 0;
+                    let extended =
+                        (r.timing_shift - before - 0.005).abs() < 1e-12 && qp_status_code(&r.qp_status) == 0;
                     if extended && kind.is_none_or(|ramp| (r.com_vel.z != 0.0) == ramp) {
                         total += dt;
                         n += 1;
@@ -119,7 +121,7 @@ fn timing(c: &mut Criterion) {
                 let r = *walk.step(&input).unwrap();
                 let dt = start.elapsed();
                 cycles += 1;
-                if r.qp_status == 0 {
+                if qp_status_code(&r.qp_status) == 0 {
                     total += dt;
                     n += 1;
                 } else {
@@ -174,7 +176,7 @@ fn qp(c: &mut Criterion) {
                 let com = Vector3::new(0.25, 0.0, 0.8);
                 let w: Wrench = centroidal_wrench(m, g, &com, &acc);
                 let r = d.solve(&set, &w, &alpha);
-                assert_eq!(r.status.code(), 1, "the QP must run and solve");
+                assert_eq!(qp_status_code(&r.status), 1, "the QP must run and solve");
                 black_box(r.zmp.x)
             })
         });

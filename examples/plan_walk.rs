@@ -6,6 +6,7 @@
 //! Without arguments: the bundled default plan (paper §IV-B walk), written to
 //! `target/plan_walk.csv`.
 
+use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::limb::Limb;
 use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::Plan;
@@ -30,7 +31,7 @@ fn row(out: &mut impl Write, o: &Output) -> std::io::Result<()> {
         o.planned_zmp.y,
         o.omega[0],
         o.timing_shift,
-        o.qp_status as f64,
+        qp_status_code(&o.qp_status) as f64,
     )?;
     for l in Limb::ALL {
         let lo = &o.limbs[l.index()];

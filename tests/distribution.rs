@@ -1,6 +1,7 @@
 //! Feasible ZMP by optimization-based force distribution (paper §IV-A, eq. 4-9):
 //! cheap check, QP with clarabel, solver reuse, failure path, allocations.
 
+use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::distribution::{
     zmp_on_plane, DistributionError, DistributionResult, DistributionSettings, Distributor, InputField,
     QpStatus,
@@ -208,7 +209,7 @@ fn single_support_zmp_inside_sole_is_returned_unchanged() {
     pos[0] = left.position;
     let split = distribute(&desired, &alpha, &pos);
     assert_eq!(r.status, QpStatus::NotNeeded);
-    assert_eq!(r.status.code(), 0);
+    assert_eq!(qp_status_code(&r.status), 0);
     assert!(r.feasible_input);
     assert_eq!(r.limbs, split, "α-split must be returned exactly");
     assert_eq!(d.qp_solves(), 0);
@@ -271,7 +272,7 @@ fn zmp_beyond_the_toe_is_moved_to_the_sole_boundary() {
         let desired = vertical_wrench(want);
         let r = d.solve(&contacts, &desired, &alpha);
         assert_eq!(r.status, QpStatus::Solved, "{}", r.status);
-        assert_eq!(r.status.code(), 1);
+        assert_eq!(qp_status_code(&r.status), 1);
         assert!(!r.feasible_input);
         assert_close(
             &r.zmp,
@@ -617,7 +618,7 @@ fn non_finite_input_is_rejected_and_the_previous_result_kept() {
             field: InputField::DesiredForce
         }
     );
-    assert_eq!(r.status.code(), 2);
+    assert_eq!(qp_status_code(&r.status), 2);
     assert!(!r.status.is_feasible());
     assert_eq!(
         (r.limbs, r.total, r.zmp),
@@ -631,7 +632,7 @@ fn non_finite_input_is_rejected_and_the_previous_result_kept() {
 
     let mut bad = vertical_wrench(Vector3::zeros());
     bad.moment.y = f64::INFINITY;
-    assert_eq!(d.solve(&contacts, &bad, &alpha).status.code(), 2);
+    assert_eq!(qp_status_code(&d.solve(&contacts, &bad, &alpha).status), 2);
     let nan_alpha = [
         Vector3::new(1.0, f64::NAN, 1.0),
         ratio(0.0),
@@ -680,7 +681,7 @@ fn non_finite_input_is_rejected_and_the_previous_result_kept() {
     // No contact but a non-zero wrench.
     let r = d.solve(&[None; LIMB_COUNT], &vertical_wrench(Vector3::zeros()), &alpha);
     assert_eq!(r.status, QpStatus::NoContact);
-    assert_eq!(r.status.code(), 3);
+    assert_eq!(qp_status_code(&r.status), 3);
     assert_eq!(r.limbs, good.limbs);
 
     // Recovery: the next valid input is solved normally.
@@ -708,8 +709,8 @@ fn clarabel_failure_is_reported_and_the_previous_result_kept() {
         "{}",
         r.status
     );
-    assert_eq!(r.status.code(), 17);
-    assert!(r.status.code() >= 2 && !r.status.is_feasible());
+    assert_eq!(qp_status_code(&r.status), 17);
+    assert!(qp_status_code(&r.status) >= 2 && !r.status.is_feasible());
     assert_eq!((r.limbs, r.total, r.zmp), (ok.limbs, ok.total, ok.zmp));
     assert_eq!(*d.last_feasible(), ok);
     assert_eq!(d.failures(), 1);
@@ -806,7 +807,7 @@ fn status_codes_are_stable() {
         (QpStatus::Failed(S::NumericalError), 19),
     ];
     for (s, c) in codes {
-        assert_eq!(s.code(), c, "{s}");
+        assert_eq!(qp_status_code(&s), c, "{s}");
         assert_eq!(s.is_feasible(), c <= 1);
         assert!(!s.to_string().is_empty());
     }
@@ -888,7 +889,7 @@ fn cheap_path_does_not_allocate_and_qp_resolve_allocations_are_bounded() {
     let c0 = allocated();
     let r = d.solve(&contacts, &bad, &alpha);
     assert_eq!(allocated(), c0);
-    assert_eq!(r.status.code(), 2);
+    assert_eq!(qp_status_code(&r.status), 2);
 }
 
 // ---------------------------------------------------------------------------------------------

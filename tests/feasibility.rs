@@ -4,6 +4,7 @@
 
 mod common;
 use common::*;
+use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::limb::{Limb, LIMB_COUNT};
 use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::Plan;
@@ -89,12 +90,12 @@ fn check_run(landing_at: f64) -> (usize, usize) {
             -feasible
         );
         assert!(
-            o.qp_status == 0 || o.qp_status == 1,
+            qp_status_code(&o.qp_status) == 0 || qp_status_code(&o.qp_status) == 1,
             "t={}: QP status {}",
             o.time,
-            o.qp_status
+            qp_status_code(&o.qp_status)
         );
-        solved += (o.qp_status == 1) as usize;
+        solved += (qp_status_code(&o.qp_status) == 1) as usize;
         // Independent check of the realised wrench: its centre of pressure on the ground is
         // the reported feasible ZMP, and each limb force is inside its friction pyramid.
         let (mut f, mut n) = (Vector3::zeros(), Vector3::zeros());
@@ -134,7 +135,7 @@ fn check_run(landing_at: f64) -> (usize, usize) {
             o.time,
             f.z
         );
-        if o.qp_status == 0 {
+        if qp_status_code(&o.qp_status) == 0 {
             assert!(
                 (o.feasible_zmp.xy() - o.zmp.xy()).norm() < 1e-9,
                 "t={}: no QP but ZMP changed",
@@ -176,8 +177,8 @@ fn qp_runs_rarely_on_the_default_plan() {
         t_in >= durations[j] - 1e-9
     });
     s.run_to_end(1.0);
-    let solved = s.out.iter().filter(|o| o.qp_status == 1).count();
-    let failed = s.out.iter().filter(|o| o.qp_status >= 2).count();
+    let solved = s.out.iter().filter(|o| qp_status_code(&o.qp_status) == 1).count();
+    let failed = s.out.iter().filter(|o| qp_status_code(&o.qp_status) >= 2).count();
     eprintln!("default plan: QP solved in {solved} of {} cycles", s.out.len());
     assert_eq!(failed, 0);
     assert!(

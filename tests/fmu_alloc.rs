@@ -5,6 +5,7 @@
 use fmi_sys::fmi2::*;
 use multicontact_com::fmi::functions::*;
 use multicontact_com::fmi::model_description::guid_of_built_in;
+use multicontact_com::fmi::qp_status_code;
 use multicontact_com::fmi::variables::{Causality, Table, VarType};
 use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::Plan;
@@ -123,7 +124,7 @@ fn allocations(steps: usize, sensing: bool) -> (usize, usize, usize) {
     let (mut core_allocs, mut qp_cycles) = (0, 0);
     for k in 0..steps {
         for _ in 0..h_of(k) {
-            let (status, n) = counted(|| g.step(&input).unwrap().qp_status);
+            let (status, n) = counted(|| qp_status_code(&g.step(&input).unwrap().qp_status));
             core_allocs += n;
             qp_cycles += (status != 0) as usize;
         }

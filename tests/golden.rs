@@ -79,7 +79,7 @@ fn hash_output(h: &mut Fnv, o: &Output) {
 }
 
 fn qp_code(o: &Output) -> i32 {
-    o.qp_status
+    multicontact_com::fmi::qp_status_code(&o.qp_status)
 }
 
 fn golden_path(name: &str) -> PathBuf {
@@ -166,7 +166,10 @@ fn core_outputs_are_unchanged() {
         contact_sensing: true,
         ..StepInput::default()
     });
-    assert!(none.iter().any(|o| qp_code(o) == 1), "the QP must run in this run");
+    assert!(
+        none.iter().any(|o| qp_code(o) == 1),
+        "the QP must run in this run"
+    );
     record(&mut text, "no_contact", &none);
     // Online changes: landing offset, duration changes, height offset, σ ≠ 0, replan.
     let mut replanned = false;

@@ -2,6 +2,7 @@
 //! QP (counting allocator). What clarabel allocates inside a QP solve is measured and bounded
 //! in tests/distribution.rs.
 
+use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::Plan;
 use multicontact_com::generator::{Generator, StepInput};
@@ -62,7 +63,7 @@ fn run(sensing: bool) -> (usize, usize, usize, usize) {
             input.wrench[i].force.z = if o.limbs[i].in_contact { 200.0 } else { 0.0 };
         }
         let before = allocs();
-        let status = gen.step(&input).unwrap().qp_status;
+        let status = qp_status_code(&gen.step(&input).unwrap().qp_status);
         let n = allocs() - before;
         if status == 0 {
             plain += 1;

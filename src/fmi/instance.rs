@@ -925,7 +925,7 @@ impl Instance {
             (Access::ContactDebounce, _) => self.model.params.contact_debounce,
             (Access::Phase, Some(o)) => sat(o.phase),
             (Access::MissedContacts, Some(o)) => i32::try_from(o.missed_contacts).unwrap_or(i32::MAX),
-            (Access::QpStatus, Some(o)) => o.qp_status,
+            (Access::QpStatus, Some(o)) => super::qp_status_code(&o.qp_status),
             _ => 0,
         }
     }

@@ -6,10 +6,13 @@
 //! * [`state`]: the call-sequence state machine as data (one allowed-state mask per call).
 //! * [`instance`]: the safe instance (buffers, generator, FMU states).
 //! * [`logger`]: logging through the master's callback only.
+//! * [`encoding`]: integer codes of core enums for Integer outputs.
 //! * [`variables`]: THE variable table; [`model_description`] generates
 //!   `modelDescription.xml`, `documentation/index.html` and the GUID from it.
 
 #![warn(missing_docs)]
+
+pub use encoding::qp_status_code;
 
 /// The FMI `modelIdentifier` (and the name of the shared library in the FMU).
 pub const MODEL_IDENTIFIER: &str = "MultiContactCoM";
@@ -27,6 +30,7 @@ macro_rules! fmi_boundary {
     };
 }
 
+pub mod encoding;
 pub mod functions;
 pub mod instance;
 pub mod logger;

@@ -90,7 +90,9 @@ use super::limb::LIMB_COUNT;
 use super::plan::{Contact, MAX_VERTICES};
 use super::wrench::{self, Wrench};
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+/// clarabel's solver status, carried by [`QpStatus::Failed`].
+pub use clarabel::solver::SolverStatus;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SupportedConeT};
 use nalgebra::{Matrix3, Matrix6, Vector2, Vector3};
 
 /// Number of edges of the polyhedral friction cone at every contact vertex (N_j = 4, eq. 6).
@@ -267,8 +269,8 @@ enum SolverStatusDef {
 
 /// Outcome of one [`Distributor::solve`].
 ///
-/// [`QpStatus::code`] gives a stable integer for the FMU: 0 = not needed, 1 = solved,
-/// ≥ 2 = failure (the result then holds the previous feasible solution).
+/// The FMU reports it as a stable integer (`crate::fmi::qp_status_code`): 0 = not needed,
+/// 1 = solved, ≥ 2 = failure (the result then holds the previous feasible solution).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum QpStatus {
     /// The α-split passed the cheap check and is returned unchanged (code 0).
@@ -301,33 +303,6 @@ pub enum QpStatus {
 }
 
 impl QpStatus {
-    /// Stable integer code for the FMU status output (see the variants).
-    pub fn code(&self) -> i32 {
-        match self {
-            QpStatus::NotNeeded => 0,
-            QpStatus::Solved => 1,
-            QpStatus::InvalidInput { .. } => 2,
-            QpStatus::NoContact => 3,
-            QpStatus::SetupFailed => 4,
-            QpStatus::Panicked => 5,
-            QpStatus::NonFiniteSolution => 6,
-            QpStatus::Failed(s) => match s {
-                SolverStatus::Unsolved => 10,
-                SolverStatus::Solved => 11,
-                SolverStatus::PrimalInfeasible => 12,
-                SolverStatus::DualInfeasible => 13,
-                SolverStatus::AlmostSolved => 14,
-                SolverStatus::AlmostPrimalInfeasible => 15,
-                SolverStatus::AlmostDualInfeasible => 16,
-                SolverStatus::MaxIterations => 17,
-                SolverStatus::MaxTime => 18,
-                SolverStatus::NumericalError => 19,
-                SolverStatus::InsufficientProgress => 20,
-                SolverStatus::CallbackTerminated => 21,
-            },
-        }
-    }
-
     /// `true` for [`QpStatus::NotNeeded`] and [`QpStatus::Solved`]: the result is new and feasible.
     pub fn is_feasible(&self) -> bool {
         matches!(self, QpStatus::NotNeeded | QpStatus::Solved)

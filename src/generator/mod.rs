@@ -164,9 +164,9 @@ pub struct Output {
     pub timing_shift: f64,
     /// Phases that ended at their maximum duration without the expected contact.
     pub missed_contacts: u32,
-    /// Outcome of the feasible-ZMP force distribution this cycle (0 = not needed, 1 = solved,
-    /// ≥ 2 = failure, previous feasible solution kept).
-    pub qp_status: i32,
+    /// Outcome of the feasible-ZMP force distribution this cycle (a failure keeps the previous
+    /// feasible solution).
+    pub qp_status: distribution::QpStatus,
     /// Feasible ZMP realisable by the current contacts (equals `zmp` when no QP was needed) [m].
     pub feasible_zmp: Vector3<f64>,
     /// Per-limb outputs (index = `Limb::index`).
@@ -1171,7 +1171,7 @@ impl Generator {
         let contacts: [Option<&plan::Contact>; LIMB_COUNT] =
             std::array::from_fn(|i| self.plan.phases[j].contacts[i].as_ref());
         let d = self.distributor.solve(&contacts, &total, &s.alpha);
-        o.qp_status = d.status.code();
+        o.qp_status = d.status;
         o.feasible_zmp = d.zmp;
         for i in 0..LIMB_COUNT {
             o.limbs[i] = LimbOutput {

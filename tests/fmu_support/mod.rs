@@ -562,7 +562,7 @@ pub fn core_snapshot(o: &Output) -> Vec<u64> {
         match a {
             Access::Phase => o.phase as i32,
             Access::MissedContacts => o.missed_contacts as i32,
-            Access::QpStatus => o.qp_status,
+            Access::QpStatus => multicontact_com::fmi::qp_status_code(&o.qp_status),
             other => panic!("not an integer output: {other:?}"),
         }
     };
