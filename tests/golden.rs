@@ -11,7 +11,6 @@
 //! `GOLDEN_BLESS=1 cargo test --release --test golden` and says why in its commit.
 
 mod common;
-#[allow(dead_code)]
 mod fmu_support;
 
 use common::*;
