@@ -1,0 +1,518 @@
+//! Feasible ZMP by optimization-based force distribution (paper §IV-A, last paragraph).
+//!
+//! The generated ZMP (in multi-contact: the required total wrench of eq. 3) may leave the
+//! support region, e.g. when the contact timing is adjusted (paper Fig. 8 b, c). This module
+//! turns the desired total wrench into the closest wrench the current contacts can realise
+//! and reports the matching feasible ZMP and per-limb wrenches.
+//!
+//! # Contact model (eq. 4-7)
+//!
+//! Limb i in contact has the polygon vertices `v_j` (limb frame) at the world points
+//! p_ij = p_i + R_i [v_j; 0] (eq. 4). Each vertex force is a non-negative combination of the
+//! [`PYRAMID_EDGES`] = 4 edges of a friction pyramid (eq. 6),
+//! f_ij = Σ_k λ_ijk e_ijk, λ_ijk ≥ 0, with e_ijk = R_i ê_k and ê_k the normalised
+//! (±μ, 0, 1), (0, ±μ, 1) in the limb frame (z = surface normal). This pyramid is the one
+//! inscribed in the Coulomb cone: |f_t1| + |f_t2| ≤ μ f_n. The total wrench about the world
+//! origin is A λ with the columns of eq. 7 summed as in eq. 5: [e_ijk; p_ij × e_ijk].
+//!
+//! # Cheap check (no QP)
+//!
+//! The α-split of eq. 10-12 ([`wrench::distribute`]) is tested limb by limb, in the limb frame:
+//! normal force ≥ 0, force inside the pyramid, centre of pressure inside the contact polygon
+//! and the yaw moment not exceeding what the remaining friction can surely produce (see
+//! [`Distributor::solve`]). If every limb passes, the α-split *is* realisable by eq. 6-7 and is
+//! returned unchanged ([`QpStatus::NotNeeded`]). The check is sufficient, not necessary: a
+//! rejected but realisable split only costs a QP, whose optimum then reproduces the desired
+//! wrench up to the weight trade-offs (≈ 1e-10 relative in force, ≈ 1e-5 m in ZMP in the
+//! tests).
+//!
+//! # QP
+//!
+//! With a scale s > 0 (the larger of the desired force magnitude and the desired moment
+//! magnitude about the vertex centroid, usually the force; the problem is positively
+//! homogeneous, so the normalised problem is solved and λ is multiplied back by s), clarabel
+//! solves
+//!
+//! minimise ‖W M (A λ − w_d)‖² + ρ Σ_i ‖f_i(λ) − α_i ∘ f_d‖² + ε ‖λ‖²   subject to λ ≥ 0,
+//!
+//! where W = diag(`wrench_weight`), ρ = `ratio_weight`, ε = `regularization`, and M moves the
+//! moment residual to the *desired ZMP* (so the moment term is f_z² ‖ZMP − ZMP_d‖² plus the yaw
+//! residual, and scaling the force does not buy ZMP accuracy). It is lifted to a sparse form:
+//! x = [λ; r; d] with the equalities A λ − r = w_d (6 rows), F_i λ − d_i = α_i ∘ f_d (3 rows per
+//! limb in contact), λ ∈ ℝ₊ⁿ (clarabel `NonnegativeConeT`), and
+//! P = blkdiag(2ε I, 2 Mᵀ W² M, 2ρ I), q = 0. The desired wrench and the ratios only enter the
+//! right-hand side b; the desired ZMP only enters the 6×6 block of P (q stays 0). Between
+//! cycles with the same contacts the solver is therefore kept and only `update_b` and
+//! `update_P` (values, same sparsity) are called before re-solving: no rebuild. The sparsity
+//! depends only on the contact *shape* (which limbs are in contact and their vertex counts);
+//! a new position, rotation or polygon of the same shape only changes the values of A, which
+//! are loaded with `update_A` (A keeps all 10 entries of every λ column, structural zeros
+//! included, and clarabel's presolve and zero dropping are disabled so updates are allowed).
+//! Solvers are cached per shape (up to [`MAX_CACHED_SOLVERS`]); one is built only the first
+//! time a shape is met (or after a settings change).
+//!
+//! Why the lifted form rather than a dense P = 2(AᵀW²A + …) with the desired wrench in q
+//! (`update_q`): the dense form makes the KKT factorisation dense in λ; measured with clarabel
+//! 0.11 it is 1.5× (2 limbs) to 3× (4 limbs) slower than the lifted form. Both keep the
+//! solver across cycles.
+//!
+//! # Realised ZMP
+//!
+//! The ZMP reported is the point on the horizontal plane z = z_ref where the horizontal
+//! components of the realised total moment vanish (the centre of pressure of the total wrench
+//! on that plane), z_ref = Σ α_zi p_zi / Σ α_zi over the limbs in contact (= Σ α_zi p_zi of the
+//! generator when the ratios sum to 1, eq. 13). On flat ground this is the usual ZMP; for
+//! non-coplanar contacts it is the "pseudo-ZMP" of the total wrench on that plane. When the
+//! realised vertical force is not positive the ZMP is undefined and the representative point
+//! (Σ α_zi p_xi, Σ α_zi p_yi, z_ref) (normalised likewise) is reported instead.
+//!
+//! # Failures
+//!
+//! Every solve checks clarabel's [`SolverStatus`]. Anything but `Solved` (including
+//! `AlmostSolved`), non-finite input, an unusable contact, a solver setup error or a panic
+//! inside clarabel yields a failure [`QpStatus`], counted in [`Distributor::failures`]; the result
+//! then carries the last feasible solution (never NaN, never a panic). Nothing is printed
+//! (clarabel's `verbose` is off).
+//!
+//! # Allocation
+//!
+//! The cheap path allocates nothing. On the QP path this module allocates nothing per cycle
+//! either (b and the values of A and P are preallocated and passed to clarabel's in-place
+//! updaters, which do not allocate). clarabel's `solve` itself makes one allocation per call
+//! (≈ 400 bytes, freed before it returns): it resets its internal `Timers` at the start of
+//! every solve (`clarabel/src/timers/timers.rs`, `reset_timer("solve")` replaces the sub-timer
+//! `HashMap`) and the first `start_subtimer` re-creates the map's table. This cannot be turned
+//! off through clarabel's API. Building a solver for a new contact shape allocates the
+//! matrices and clarabel's workspace (≈ 120 allocations, ≈ 160 kB for 4 limbs).
+//! `tests/distribution.rs` measures all of this with a counting global allocator.
+//!
+//! # Files
+//!
+//! [`settings`](DistributionSettings) (tuning, validation), `status` ([`QpStatus`],
+//! [`DistributionResult`]), `contact` (the contact model of eq. 4-7 and its validation),
+//! `check` (the cheap check, realised wrench and ZMP), `qp` (the QP assembled for clarabel),
+//! this file (the [`Distributor`]: cache of solvers, the path from check to QP).
+
+mod check;
+mod contact;
+mod qp;
+mod settings;
+mod status;
+
+pub use check::zmp_on_plane;
+pub use clarabel::solver::SolverStatus;
+pub use contact::{ContactSet, PYRAMID_EDGES};
+pub use qp::MAX_CACHED_SOLVERS;
+pub use settings::{DistributionError, DistributionSettings, WRENCH_COMPONENTS};
+pub use status::{DistributionResult, InputField, QpStatus};
+
+use super::limb::LIMB_COUNT;
+use super::plan::MAX_VERTICES;
+use super::wrench::{self, Wrench};
+use check::{limb_feasible, representative_point, total_wrench};
+use contact::{pyramid_edges, same_config, validate_contact, LimbGeom};
+use nalgebra::Vector3;
+use qp::{Qp, Shape};
+
+/// Optimization-based force distribution: built once, reused every control cycle.
+///
+/// Owns the clarabel solvers (up to [`MAX_CACHED_SOLVERS`], one per contact shape), their
+/// in-place update buffers and the last feasible result.
+///
+/// `Clone` and serde (FMU state save/restore) carry the settings, the last feasible result,
+/// the vertex forces and the counters, but not the clarabel solvers (which support neither):
+/// a clone or a restored distributor rebuilds its solvers when it needs them (counted in
+/// [`Distributor::rebuilds`]); the results are the same.
+pub struct Distributor {
+    settings: DistributionSettings,
+    /// Pyramid edges ê_k in the limb frame (eq. 6).
+    edges_local: [Vector3<f64>; PYRAMID_EDGES],
+    /// Last validated contact geometry (skips re-validation while unchanged).
+    validated: Option<[Option<LimbGeom>; LIMB_COUNT]>,
+    /// Solver cache, capacity [`MAX_CACHED_SOLVERS`] reserved up front.
+    cache: Vec<Qp>,
+    vertex_forces: [[Vector3<f64>; MAX_VERTICES]; LIMB_COUNT],
+    vertex_count: [usize; LIMB_COUNT],
+    last_feasible: DistributionResult,
+    last_failure: Option<QpStatus>,
+    last_iterations: u32,
+    rebuilds: u64,
+    geometry_updates: u64,
+    qp_solves: u64,
+    failures: u64,
+}
+
+impl Clone for Distributor {
+    /// Everything but the clarabel solvers, which the clone rebuilds when needed.
+    fn clone(&self) -> Self {
+        let mut d = Distributor::restore(self.snapshot());
+        d.validated = self.validated;
+        d
+    }
+}
+
+impl serde::Serialize for Distributor {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.snapshot().serialize(serializer)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Distributor {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let s = Snapshot::deserialize(deserializer)?;
+        s.settings.validate().map_err(serde::de::Error::custom)?;
+        Ok(Distributor::restore(s))
+    }
+}
+
+impl std::fmt::Debug for Distributor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Distributor")
+            .field("settings", &self.settings)
+            .field("cached_solvers", &self.cache.len())
+            .field("last_feasible", &self.last_feasible)
+            .field("last_failure", &self.last_failure)
+            .field("rebuilds", &self.rebuilds)
+            .field("geometry_updates", &self.geometry_updates)
+            .field("qp_solves", &self.qp_solves)
+            .field("failures", &self.failures)
+            .finish()
+    }
+}
+
+/// What `Clone` and serde keep of a [`Distributor`] (everything but the solvers).
+#[derive(Clone, Copy, serde::Serialize, serde::Deserialize)]
+struct Snapshot {
+    settings: DistributionSettings,
+    last_feasible: DistributionResult,
+    vertex_forces: [[Vector3<f64>; MAX_VERTICES]; LIMB_COUNT],
+    vertex_count: [usize; LIMB_COUNT],
+    last_failure: Option<QpStatus>,
+    last_iterations: u32,
+    rebuilds: u64,
+    geometry_updates: u64,
+    qp_solves: u64,
+    failures: u64,
+}
+
+impl Distributor {
+    /// Build a distributor (no solver yet: one is built at the first QP of each contact shape).
+    pub fn new(settings: DistributionSettings) -> Result<Self, DistributionError> {
+        settings.validate()?;
+        Ok(Distributor::restore(Snapshot {
+            settings,
+            last_feasible: DistributionResult::default(),
+            vertex_forces: [[Vector3::zeros(); MAX_VERTICES]; LIMB_COUNT],
+            vertex_count: [0; LIMB_COUNT],
+            last_failure: None,
+            last_iterations: 0,
+            rebuilds: 0,
+            geometry_updates: 0,
+            qp_solves: 0,
+            failures: 0,
+        }))
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            settings: self.settings,
+            last_feasible: self.last_feasible,
+            vertex_forces: self.vertex_forces,
+            vertex_count: self.vertex_count,
+            last_failure: self.last_failure,
+            last_iterations: self.last_iterations,
+            rebuilds: self.rebuilds,
+            geometry_updates: self.geometry_updates,
+            qp_solves: self.qp_solves,
+            failures: self.failures,
+        }
+    }
+
+    /// Restore from a snapshot whose settings are valid (no solver: built when needed).
+    fn restore(s: Snapshot) -> Self {
+        Distributor {
+            settings: s.settings,
+            edges_local: pyramid_edges(s.settings.friction),
+            validated: None,
+            cache: Vec::with_capacity(MAX_CACHED_SOLVERS),
+            vertex_forces: s.vertex_forces,
+            vertex_count: s.vertex_count.map(|n| n.min(MAX_VERTICES)),
+            last_feasible: s.last_feasible,
+            last_failure: s.last_failure,
+            last_iterations: s.last_iterations,
+            rebuilds: s.rebuilds,
+            geometry_updates: s.geometry_updates,
+            qp_solves: s.qp_solves,
+            failures: s.failures,
+        }
+    }
+
+    /// The settings in force.
+    pub fn settings(&self) -> &DistributionSettings {
+        &self.settings
+    }
+
+    /// Replace the settings (validated first; on error nothing changes). All cached solvers
+    /// are dropped if anything changed (rebuilt at the next QP of each shape).
+    pub fn set_settings(&mut self, settings: DistributionSettings) -> Result<(), DistributionError> {
+        settings.validate()?;
+        if settings != self.settings {
+            self.settings = settings;
+            self.edges_local = pyramid_edges(settings.friction);
+            self.cache.clear();
+        }
+        Ok(())
+    }
+
+    /// Change the friction coefficient μ (eq. 6), e.g. a tunable FMU parameter. Must be finite
+    /// and > 0; on error nothing changes. Solvers are rebuilt at the next QP if μ changed.
+    pub fn set_friction(&mut self, friction: f64) -> Result<(), DistributionError> {
+        self.set_settings(DistributionSettings {
+            friction,
+            ..self.settings
+        })
+    }
+
+    /// How many clarabel solvers were built: once per contact shape (set of limbs in contact
+    /// and their vertex counts) while it stays in the cache, after a settings change, and
+    /// after a clarabel panic.
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// How many times a cached solver got a new contact geometry (positions, rotations or
+    /// polygons of the same shape) through clarabel's in-place `update_A` instead of a rebuild.
+    pub fn geometry_updates(&self) -> u64 {
+        self.geometry_updates
+    }
+
+    /// How many QPs were attempted (cheap-path cycles excluded).
+    pub fn qp_solves(&self) -> u64 {
+        self.qp_solves
+    }
+
+    /// How many cycles ended with a failure status.
+    pub fn failures(&self) -> u64 {
+        self.failures
+    }
+
+    /// Status of the most recent failure, if any (the "log" of failures).
+    pub fn last_failure(&self) -> Option<QpStatus> {
+        self.last_failure
+    }
+
+    /// clarabel iterations of the most recent QP.
+    pub fn last_iterations(&self) -> u32 {
+        self.last_iterations
+    }
+
+    /// The last feasible result (what a failure returns).
+    pub fn last_feasible(&self) -> &DistributionResult {
+        &self.last_feasible
+    }
+
+    /// World-frame forces f_ij at the contact vertices p_ij of `limb` (eq. 6), from the most
+    /// recent [`QpStatus::Solved`] QP (the same order as the contact's `vertices`). Empty for a
+    /// limb not in contact in that QP and before the first QP.
+    pub fn vertex_forces(&self, limb: usize) -> &[Vector3<f64>] {
+        match self.vertex_forces.get(limb) {
+            Some(v) => &v[..self.vertex_count[limb]],
+            None => &[],
+        }
+    }
+
+    /// Distribute the desired total wrench `desired` (world frame, moment about the world
+    /// origin, eq. 3) over the limbs in `contacts` with the ratios `alpha` (eq. 12).
+    ///
+    /// 1. Input check: non-finite wrench/ratios or unusable contacts → `InvalidInput`.
+    /// 2. Cheap check of the α-split (no QP, no allocation). For every limb, in its frame:
+    ///    a limb not in contact must get a zero wrench; a limb in contact needs f_n > 0 (or a
+    ///    zero wrench), |f_t1| + |f_t2| ≤ μ f_n, the CoP (−n_y/f_n, n_x/f_n) inside the polygon,
+    ///    and the yaw moment beyond cop × f within what the friction slack surely produces
+    ///    (constructive bound with the CoP's barycentric weights in a fan triangle). All pass
+    ///    → `NotNeeded` and the α-split unchanged.
+    /// 3. Otherwise the QP of the module docs → `Solved`, or a failure status with the last
+    ///    feasible result. The solver of the contact shape is reused (built only the first
+    ///    time the shape is met); a new geometry of the same shape is loaded with `update_A`.
+    pub fn solve(
+        &mut self,
+        contacts: &ContactSet,
+        desired: &Wrench,
+        alpha: &[Vector3<f64>; LIMB_COUNT],
+    ) -> DistributionResult {
+        if let Err(status) = self.validate_input(contacts, desired, alpha) {
+            return self.fail(status);
+        }
+        let mut position = [Vector3::zeros(); LIMB_COUNT];
+        for (p, c) in position.iter_mut().zip(contacts.iter()) {
+            if let Some(c) = c {
+                *p = c.position;
+            }
+        }
+        let (rep, z_ref) = representative_point(contacts, alpha);
+        let split = wrench::distribute(desired, alpha, &position);
+        let mu = self.settings.friction;
+        let feasible = contacts.iter().zip(split.iter()).all(|(c, w)| match c {
+            Some(c) => limb_feasible(c, w, mu),
+            None => w.force == Vector3::zeros() && w.moment == Vector3::zeros(),
+        });
+        if feasible && !self.settings.always_solve {
+            let total = total_wrench(&split, &position);
+            let zmp = zmp_on_plane(&total, z_ref).unwrap_or(rep);
+            let r = DistributionResult {
+                status: QpStatus::NotNeeded,
+                limbs: split,
+                total,
+                zmp,
+                feasible_input: true,
+            };
+            self.last_feasible = r;
+            return r;
+        }
+        if contacts.iter().all(|c| c.is_none()) {
+            return self.fail(QpStatus::NoContact);
+        }
+        let mut r = self.solve_qp(contacts, desired, alpha, &position, rep, z_ref);
+        r.feasible_input = feasible;
+        r
+    }
+
+    /// A failure: counted, and the last feasible result returned (`feasible_input` false;
+    /// [`Self::solve`] sets it for the QP path).
+    fn fail(&mut self, status: QpStatus) -> DistributionResult {
+        self.failures += 1;
+        self.last_failure = Some(status);
+        DistributionResult {
+            status,
+            feasible_input: false,
+            ..self.last_feasible
+        }
+    }
+
+    fn validate_input(
+        &mut self,
+        contacts: &ContactSet,
+        desired: &Wrench,
+        alpha: &[Vector3<f64>; LIMB_COUNT],
+    ) -> Result<(), QpStatus> {
+        if !desired.force.iter().all(|v| v.is_finite()) {
+            return Err(QpStatus::InvalidInput {
+                limb: None,
+                field: InputField::DesiredForce,
+            });
+        }
+        if !desired.moment.iter().all(|v| v.is_finite()) {
+            return Err(QpStatus::InvalidInput {
+                limb: None,
+                field: InputField::DesiredMoment,
+            });
+        }
+        for (i, a) in alpha.iter().enumerate() {
+            if !a.iter().all(|v| v.is_finite()) {
+                return Err(QpStatus::InvalidInput {
+                    limb: Some(i),
+                    field: InputField::Alpha,
+                });
+            }
+        }
+        if let Some(key) = &self.validated {
+            if same_config(key, contacts) {
+                return Ok(());
+            }
+        }
+        self.validated = None;
+        let mut key = [None; LIMB_COUNT];
+        for (i, c) in contacts.iter().enumerate() {
+            if let Some(c) = c {
+                validate_contact(c).map_err(|field| QpStatus::InvalidInput { limb: Some(i), field })?;
+                key[i] = Some(LimbGeom::of(c));
+            }
+        }
+        self.validated = Some(key);
+        Ok(())
+    }
+
+    /// Index in the cache of a solver loaded with `contacts` (reused, updated or built).
+    fn prepare(&mut self, contacts: &ContactSet) -> Result<usize, QpStatus> {
+        let shape = Shape::of(contacts);
+        if let Some(i) = self.cache.iter().position(|q| q.shape == shape) {
+            if same_config(&self.cache[i].geom.key, contacts) {
+                return Ok(i);
+            }
+            if self.cache[i].set_geometry(contacts, &self.edges_local) {
+                self.geometry_updates += 1;
+                return Ok(i);
+            }
+            // clarabel refused the update: rebuild this shape.
+            self.cache.swap_remove(i);
+        }
+        let qp = Qp::build(contacts, &self.settings, &self.edges_local)?;
+        self.rebuilds += 1;
+        if self.cache.len() < MAX_CACHED_SOLVERS {
+            self.cache.push(qp);
+            Ok(self.cache.len() - 1)
+        } else {
+            let lru = (0..self.cache.len())
+                .min_by_key(|&i| self.cache[i].last_used)
+                .unwrap_or(0);
+            self.cache[lru] = qp;
+            Ok(lru)
+        }
+    }
+
+    fn solve_qp(
+        &mut self,
+        contacts: &ContactSet,
+        desired: &Wrench,
+        alpha: &[Vector3<f64>; LIMB_COUNT],
+        position: &[Vector3<f64>; LIMB_COUNT],
+        rep: Vector3<f64>,
+        z_ref: f64,
+    ) -> DistributionResult {
+        self.qp_solves += 1;
+        let idx = match self.prepare(contacts) {
+            Ok(i) => i,
+            Err(status) => return self.fail(status),
+        };
+        let qp = &mut self.cache[idx];
+        qp.last_used = self.qp_solves;
+        let scale = match qp.load(desired, alpha, z_ref, rep, &self.settings) {
+            Ok(s) => s,
+            Err(status) => return self.fail(status),
+        };
+        let run = qp.run();
+        if run == Err(QpStatus::Panicked) {
+            // The solver may be broken: dropped, rebuilt at the next QP of this shape.
+            self.cache.swap_remove(idx);
+            return self.fail(QpStatus::Panicked);
+        }
+        self.last_iterations = qp.iterations();
+        if let Err(status) = run {
+            return self.fail(status);
+        }
+        let Some((limbs, vf, vc)) = self.cache[idx].limb_wrenches(contacts, scale) else {
+            return self.fail(QpStatus::NonFiniteSolution);
+        };
+        let total = total_wrench(&limbs, position);
+        if !(total
+            .force
+            .iter()
+            .chain(total.moment.iter())
+            .all(|v| v.is_finite()))
+        {
+            return self.fail(QpStatus::NonFiniteSolution);
+        }
+        self.vertex_forces = vf;
+        self.vertex_count = vc;
+        let zmp = zmp_on_plane(&total, z_ref).unwrap_or(rep);
+        let r = DistributionResult {
+            status: QpStatus::Solved,
+            limbs,
+            total,
+            zmp,
+            feasible_input: false,
+        };
+        self.last_feasible = r;
+        r
+    }
+}
