@@ -3,6 +3,7 @@
 
 use multicontact_com::generator::height::{cubic_step, height_at, height_at_hint, height_in_phase};
 use multicontact_com::generator::plan::Plan;
+use multicontact_com::generator::sampler;
 use multicontact_com::generator::timeline::Timeline;
 
 /// Waypoints (time, height) of the default plan on the nominal timeline.
@@ -161,7 +162,7 @@ fn hints_and_phases_agree() {
         assert_eq!(a, b, "t = {t}");
         assert_eq!(a, c, "t = {t}");
         let mut h2 = 0;
-        assert_eq!(tl.sample(&plan, t, &mut h2).com_z, a);
+        assert_eq!(sampler::sample(&plan, &tl, t, &mut h2).com_z, a);
         assert_eq!(hint, tl.phase_at(t, 0));
     }
 }

@@ -930,7 +930,7 @@ fn mutated_default_plan_never_panics() {
                 assert!(plan.validate().is_ok(), "case {case}");
                 let tl = Timeline::nominal(&plan);
                 let mut hint = 0;
-                let s = tl.sample(&plan, 5.0, &mut hint);
+                let s = multicontact_com::generator::sampler::sample(&plan, &tl, 5.0, &mut hint);
                 for axis in 0..3 {
                     let sum: f64 = (0..LIMB_COUNT).map(|i| s.alpha[i][axis]).sum();
                     assert!((sum - 1.0).abs() < 1e-9, "case {case}");

@@ -7,7 +7,8 @@ use multicontact_com::generator::plan::Plan;
 use multicontact_com::generator::ratio::{
     boundary_ratios, is_transfer_phase, ratio_at, ratio_in_phase, target_ratios, Ratios,
 };
-use multicontact_com::generator::timeline::{PlanSample, Timeline};
+use multicontact_com::generator::sampler::{self, PlanSample};
+use multicontact_com::generator::timeline::Timeline;
 use nalgebra::Vector3;
 
 const DT: f64 = 1e-3;
@@ -25,7 +26,7 @@ fn samples(plan: &Plan, tl: &Timeline) -> Vec<(f64, PlanSample)> {
     (0..=n)
         .map(|k| {
             let t = -0.5 + k as f64 * DT;
-            (t, tl.sample(plan, t, &mut hint))
+            (t, sampler::sample(plan, tl, t, &mut hint))
         })
         .collect()
 }
@@ -131,7 +132,7 @@ fn zero_at_landing_and_lift_off() {
                     "landing phase {j}"
                 );
                 let mut hint = j - 1;
-                let s = tl.sample(&plan, tb, &mut hint);
+                let s = sampler::sample(&plan, &tl, tb, &mut hint);
                 assert_eq!((s.phase, s.in_contact[i]), (j, true));
                 assert_eq!(s.alpha[i], Vector3::zeros());
                 assert!(
@@ -272,18 +273,18 @@ fn transfer_phases_use_one_cubic() {
 fn start_and_end_states_hold_outside_the_plan() {
     let (plan, tl) = setup();
     let mut hint = 0;
-    let first = tl.sample(&plan, 0.0, &mut hint);
+    let first = sampler::sample(&plan, &tl, 0.0, &mut hint);
     for t in [-10.0, -1e-9, f64::NEG_INFINITY] {
-        let s = tl.sample(&plan, t, &mut hint);
+        let s = sampler::sample(&plan, &tl, t, &mut hint);
         assert_eq!(s.phase, 0);
         assert_eq!(s.alpha, first.alpha);
         assert_eq!(s.com_z, [0.8, 0.0, 0.0]);
     }
     assert_eq!(first.alpha[0], Vector3::repeat(0.5));
     let last = plan.phases.len() - 1;
-    let end = tl.sample(&plan, tl.plan_end(), &mut hint);
+    let end = sampler::sample(&plan, &tl, tl.plan_end(), &mut hint);
     for t in [tl.plan_end() + 1e-9, tl.plan_end() + 100.0, f64::INFINITY] {
-        let s = tl.sample(&plan, t, &mut hint);
+        let s = sampler::sample(&plan, &tl, t, &mut hint);
         assert_eq!(s.phase, last);
         assert_eq!(s.alpha, end.alpha);
         assert_eq!(s.alpha, target_ratios(&plan, last));
@@ -292,7 +293,7 @@ fn start_and_end_states_hold_outside_the_plan() {
     }
     // NaN time does not panic and keeps the hint's phase.
     let mut hint = 7;
-    assert_eq!(tl.sample(&plan, f64::NAN, &mut hint).phase, 7);
+    assert_eq!(sampler::sample(&plan, &tl, f64::NAN, &mut hint).phase, 7);
 }
 
 #[test]
@@ -342,7 +343,7 @@ fn timeline_phase_at_and_set_end() {
     let mid = 0.5 * (tl.start(2) + tl.end(2));
     assert!((ratio_at(&plan, &tl, 2, mid)[Limb::RightFoot.index()].x - 0.5).abs() < 1e-12);
     let mut hint = 0;
-    assert_eq!(tl.sample(&plan, old[2] - 0.1, &mut hint).phase, 2);
+    assert_eq!(sampler::sample(&plan, &tl, old[2] - 0.1, &mut hint).phase, 2);
     // Late contact: extend it again by 0.5 s.
     tl.set_end(1, tl.end(1) + 0.5);
     assert!((tl.start(2) - (old[2] + 0.3)).abs() < 1e-12);
@@ -356,7 +357,7 @@ fn timeline_phase_at_and_set_end() {
     assert_eq!(tl.end(3), tl.start(3), "clamped to a zero-length phase");
     let t = tl.start(3);
     assert_eq!(tl.phase_at(t, 0), 4, "zero-length phase is skipped");
-    let r = tl.sample(&plan, t, &mut hint);
+    let r = sampler::sample(&plan, &tl, t, &mut hint);
     let sum: f64 = r.alpha.iter().map(|a| a.z).sum();
     assert!((sum - 1.0).abs() < 1e-12);
     // Out-of-range accessors clamp instead of panicking.
@@ -376,15 +377,15 @@ fn empty_and_mismatched_inputs_do_not_panic() {
     assert!(etl.is_empty());
     assert_eq!(etl.phase_at(1.0, 3), 0);
     let mut hint = 5;
-    let s = etl.sample(&empty, 1.0, &mut hint);
+    let s = sampler::sample(&empty, &etl, 1.0, &mut hint);
     assert_eq!(s.alpha, [Vector3::zeros(); LIMB_COUNT]);
     assert_eq!(s.com_z, [0.8, 0.0, 0.0]);
     // Timeline of another plan: clamped, still a valid ratio set of some phase.
-    let s = etl.sample(&plan, 3.0, &mut hint);
+    let s = sampler::sample(&plan, &etl, 3.0, &mut hint);
     assert_eq!(s.phase, 0);
     let r = ratio_at(&plan, &etl, 3, 3.0);
     assert_eq!(r, ratio_in_phase(&plan, 0, 0.0));
-    let s = tl.sample(&empty, 3.0, &mut hint);
+    let s = sampler::sample(&empty, &tl, 3.0, &mut hint);
     assert_eq!(s.in_contact, [false; LIMB_COUNT]);
     assert_eq!(
         ratio_in_phase(&plan, 1000, 2.0),

@@ -15,22 +15,9 @@
 //! height is constant (ż = z̈ = 0). Evaluation never allocates and is O(1) amortised with a
 //! phase hint (the timeline caches, per phase, the previous and next waypoint phases).
 
+pub use super::cubic::cubic_step;
 use super::plan::Plan;
 use super::timeline::Timeline;
-
-/// The cubic `s(τ) = 3τ² − 2τ³` and its derivatives `[s, s', s'']` with respect to `τ`
-/// on the closed interval `[0, 1]` (so `s''(0) = 6`, `s''(1) = −6`). Outside it the step
-/// is held: `[0, 0, 0]` for `τ < 0` (and NaN), `[1, 0, 0]` for `τ > 1`.
-pub fn cubic_step(tau: f64) -> [f64; 3] {
-    if tau.is_nan() || tau < 0.0 {
-        return [0.0, 0.0, 0.0];
-    }
-    if tau > 1.0 {
-        return [1.0, 0.0, 0.0];
-    }
-    let s = (tau * tau * (3.0 - 2.0 * tau)).clamp(0.0, 1.0);
-    [s, 6.0 * tau * (1.0 - tau), 6.0 - 12.0 * tau]
-}
 
 /// CoM height `[z_G, ż_G, z̈_G]` (\[m\], \[m/s\], \[m/s²\]) at time `t` (see the module
 /// documentation). O(log N) without a hint; [`height_at_hint`] is O(1) amortised.

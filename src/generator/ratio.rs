@@ -29,7 +29,7 @@
 //!
 //! Evaluation never allocates.
 
-use super::height::cubic_step;
+use super::cubic::cubic_step;
 use super::limb::{Limb, LIMB_COUNT};
 use super::plan::{is_subset, Plan};
 use super::timeline::Timeline;

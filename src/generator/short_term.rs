@@ -8,6 +8,7 @@
 //! exactly, while position, velocity and ZMP of the output are continuous by construction
 //! (a jump of the long-term trajectory becomes a deviation that decays with the chosen poles).
 
+use super::long_term::LongTermState;
 use nalgebra::{Matrix3, RowVector3, Vector3};
 
 /// Zero-order-hold pendulum with ZMP state, eq. 24.
@@ -93,5 +94,19 @@ impl ShortTermAxis {
     /// Force the gain to be recomputed on the next step (after a change of poles).
     pub fn invalidate_gain(&mut self) {
         self.omega = f64::NAN;
+    }
+}
+
+/// One cycle of both horizontal axes toward the long-term solution `lt` of the current window
+/// (node 0 and node 1, eq. 22).
+pub fn track(axes: &mut [ShortTermAxis; 2], lt: &LongTermState, dt: f64, poles: [f64; 3]) {
+    for (a, axis) in axes.iter_mut().enumerate() {
+        let r = Reference {
+            x0: lt.x0[a],
+            u: [lt.u0[a], lt.u1[a]],
+            omega: lt.omega0[a],
+            e: lt.e0[a],
+        };
+        axis.step(&r, dt, poles);
     }
 }

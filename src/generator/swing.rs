@@ -5,6 +5,7 @@
 //! velocity −0.2 m/s in the normal direction"); limbs with no landing at the end of the
 //! current phase move to, and hold, a parking point above their last (or next) contact.
 
+use super::cubic::Hermite;
 use nalgebra::Vector3;
 
 /// Reference position and velocity of one limb.
@@ -74,24 +75,16 @@ impl Swing {
         let d = t1 - self.t0;
         let s = ((t - self.t0) / d).clamp(0.0, 1.0);
         let e = self.end_state(speed);
-        let (s2, s3) = (s * s, s * s * s);
-        let (h00, h10, h01, h11) = (
-            2.0 * s3 - 3.0 * s2 + 1.0,
-            s3 - 2.0 * s2 + s,
-            -2.0 * s3 + 3.0 * s2,
-            s3 - s2,
-        );
-        let (d00, d10, d01, d11) = (
-            6.0 * s2 - 6.0 * s,
-            3.0 * s2 - 4.0 * s + 1.0,
-            -6.0 * s2 + 6.0 * s,
-            3.0 * s2 - 2.0 * s,
-        );
+        let Hermite {
+            h: [h00, h10, h01, h11],
+            d: [d00, d10, d01, d11],
+            ..
+        } = Hermite::at(s);
         let a = &self.anchor;
         let mut position =
             a.position * h00 + a.velocity * (d * h10) + e.position * h01 + e.velocity * (d * h11);
         let mut velocity = (a.position * d00 + e.position * d01) / d + a.velocity * d10 + e.velocity * d11;
-        let bump = 16.0 * s2 * (1.0 - s) * (1.0 - s);
+        let bump = 16.0 * (s * s) * (1.0 - s) * (1.0 - s);
         let dbump = 32.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / d;
         position += self.target.normal * (self.target.lift * bump);
         velocity += self.target.normal * (self.target.lift * dbump);

@@ -1,11 +1,7 @@
 //! Actual start times of the plan's phases. Nominal at construction; the contact-timing
 //! adjustment (§III-C) moves phase ends, which shifts every later phase.
 
-use super::height;
-use super::limb::{Limb, LIMB_COUNT};
 use super::plan::Plan;
-use super::ratio;
-use nalgebra::Vector3;
 
 /// Marker for "no waypoint" in the waypoint caches.
 const NONE: usize = usize::MAX;
@@ -13,7 +9,7 @@ const NONE: usize = usize::MAX;
 /// Phase start times \[s\]; phase `j` spans `[start(j), start(j+1))`.
 ///
 /// Also caches, per phase, which phases carry the CoM height waypoints around it, so that
-/// [`height`] evaluation is O(1). A timeline must be used with the plan it
+/// [`super::height`] evaluation is O(1). A timeline must be used with the plan it
 /// was built from (with another plan results are meaningless, but nothing panics).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Timeline {
@@ -22,21 +18,6 @@ pub struct Timeline {
     wp_prev: Vec<usize>,
     /// Per phase `j`: first phase `k >= j` with a `com_height` waypoint, or `NONE`.
     wp_next: Vec<usize>,
-}
-
-/// Everything the dynamics need from the plan at one instant.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct PlanSample {
-    /// Phase index at this instant (clamped to the plan: before start = 0, after end = last).
-    pub phase: usize,
-    /// Force distribution ratio (α_x, α_y, α_z) per limb, eq. 12; zero for limbs not in contact.
-    pub alpha: [Vector3<f64>; LIMB_COUNT],
-    /// Contact position p_i per limb (world) for limbs in contact, else zero.
-    pub position: [Vector3<f64>; LIMB_COUNT],
-    /// Limbs in contact in this phase.
-    pub in_contact: [bool; LIMB_COUNT],
-    /// CoM height z_G \[m\], its rate \[m/s\] and acceleration \[m/s²\] (cubic waypoints).
-    pub com_z: [f64; 3],
 }
 
 impl Timeline {
@@ -172,50 +153,5 @@ impl Timeline {
         let prev = (0..j.min(n)).rev().find(|&k| has(k));
         let next = (j..n).find(|&k| has(k));
         (prev, next)
-    }
-
-    /// Sample the plan at time `t`. `hint` is a phase index near `t` (updated); O(1) when
-    /// `t` moves monotonically. Never allocates.
-    ///
-    /// Ratios follow [`ratio::ratio_at`] (eq. 12-13, cubic transitions), the height
-    /// [`height::height_in_phase`]. Before t = 0 the plan's start state holds (phase 0,
-    /// ratios `b_0`, initial height); after the end the end state (last phase, its end
-    /// ratios, last height).
-    pub fn sample(&self, plan: &Plan, t: f64, hint: &mut usize) -> PlanSample {
-        let n = self.len().min(plan.phases.len());
-        if n == 0 {
-            return self.sample_in_phase(plan, 0, t);
-        }
-        let j = self.phase_at(t, *hint).min(n - 1);
-        *hint = j;
-        self.sample_in_phase(plan, j, t)
-    }
-
-    /// Sample the plan at time `t` as part of phase `j` (clamped to the phase), e.g. at the
-    /// instant a phase ends, while the contact-timing adjustment has not yet decided whether
-    /// it ends. Never allocates.
-    pub fn sample_in_phase(&self, plan: &Plan, j: usize, t: f64) -> PlanSample {
-        let n = self.len().min(plan.phases.len());
-        let mut s = PlanSample {
-            phase: 0,
-            alpha: [Vector3::zeros(); LIMB_COUNT],
-            position: [Vector3::zeros(); LIMB_COUNT],
-            in_contact: [false; LIMB_COUNT],
-            com_z: [plan.initial_com_height, 0.0, 0.0],
-        };
-        if n == 0 {
-            return s;
-        }
-        let j = j.min(n - 1);
-        s.phase = j;
-        s.alpha = ratio::ratio_at(plan, self, j, t);
-        for l in Limb::ALL {
-            if let Some(c) = &plan.phases[j].contacts[l.index()] {
-                s.in_contact[l.index()] = true;
-                s.position[l.index()] = c.position;
-            }
-        }
-        s.com_z = height::height_in_phase(plan, self, j, t);
-        s
     }
 }

@@ -1,0 +1,304 @@
+//! Contact sensing and the contact-timing adjustment of §III-C — the home of the paper's
+//! timing rules as this generator implements them.
+//!
+//! * **Detection**: a limb is in contact when its measured normal force (along the normal of
+//!   its current contact, or of its next one while it swings) exceeds `contact_threshold`
+//!   for `contact_debounce` consecutive cycles. Without sensing the contacts are the plan's.
+//! * **Acceptable landing time**: a phase that ends with a landing may end in
+//!   [duration − margin, duration + margin] (margin = `timing_margin`, within the phase's own
+//!   `min`/`max`). A detection counts as the landing only inside it, and only after the
+//!   landing limb was seen unloaded in that phase (the decaying force of a lift-off is not a
+//!   landing). With several landing limbs (trot) the phase ends when all have landed.
+//! * **Early contact**: the phase ends at once (never before its minimum): every later phase
+//!   moves earlier by the same amount, in the same cycle.
+//! * **Late contact**: while no contact is detected at the nominal end the phase is extended
+//!   by one ΔT per cycle, every later phase moving with it; at the maximum it ends anyway and
+//!   the miss is counted.
+//! * **Landing correction**: a landed contact moves along its normal to where the limb
+//!   actually landed (its reference position at detection), and the CoM height of the next
+//!   step is corrected by the ratio-weighted average landing-height error.
+//!
+//! The stage returns what it changed in the timeline as a value ([`TimelineChange`]): the
+//! long-term window shifts itself after a pure extension and re-samples after anything else.
+
+use super::height_offset::HeightOffset;
+use super::input::StepInput;
+use super::limb::LIMB_COUNT;
+use super::params::Params;
+use super::schedule::Schedule;
+use nalgebra::Vector3;
+
+/// Time tolerance of the phase-end comparisons [s].
+pub(super) const EPS: f64 = 1e-9;
+
+/// What the contact-timing adjustment changed in one cycle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum TimelineChange {
+    None,
+    /// Only the end of `phase` moved later, from `old_end` to `new_end` (a late contact):
+    /// every later phase shifts rigidly, so the window can be shifted instead of re-sampled.
+    Extended {
+        phase: usize,
+        old_end: f64,
+        new_end: f64,
+    },
+    /// Anything else (an early end, a landing that moved contacts, a missed contact).
+    Other,
+}
+
+impl TimelineChange {
+    fn and(self, other: TimelineChange) -> TimelineChange {
+        match (self, other) {
+            (TimelineChange::None, x) | (x, TimelineChange::None) => x,
+            _ => TimelineChange::Other,
+        }
+    }
+
+    fn moved(moved: bool) -> TimelineChange {
+        if moved {
+            TimelineChange::Other
+        } else {
+            TimelineChange::None
+        }
+    }
+}
+
+/// Contact detection and timing-adjustment state of the current phase (§III-C).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub(super) struct ContactState {
+    /// Consecutive cycles above the threshold per limb.
+    count: [u32; LIMB_COUNT],
+    /// Debounced contact per limb.
+    detected: [bool; LIMB_COUNT],
+    /// The limb was seen unloaded during the current phase (so a detection is a landing,
+    /// not the force of the lift-off still decaying).
+    unloaded_seen: [bool; LIMB_COUNT],
+    /// The limb has landed during the current phase (latched).
+    landed: [bool; LIMB_COUNT],
+    /// Reference position at which the limb landed.
+    landing_pos: [Vector3<f64>; LIMB_COUNT],
+    /// Landing height error of each limb's current contact: the vertical component of the
+    /// correction (actual − planned along the normal, times the normal's z).
+    height_error: [f64; LIMB_COUNT],
+}
+
+/// The §III-C stage: the phase the generator is in (advanced by the timing adjustment, not by
+/// the clock alone), the contact state, and what the adjustment did so far.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct ContactTiming {
+    pub current: usize,
+    pub contact: ContactState,
+    pub missed: u32,
+    pub shift: f64,
+}
+
+impl ContactTiming {
+    /// In phase 0 of `schedule`, its contacts detected.
+    pub fn new(schedule: &Schedule) -> Self {
+        ContactTiming {
+            current: 0,
+            contact: ContactState {
+                detected: schedule.plan.in_contact(0),
+                ..Default::default()
+            },
+            missed: 0,
+            shift: 0.0,
+        }
+    }
+
+    /// A new plan starts: phase 0, the debounce counters and detections kept.
+    pub fn restart(&mut self) {
+        self.current = 0;
+        self.contact = ContactState {
+            count: self.contact.count,
+            detected: self.contact.detected,
+            ..Default::default()
+        };
+    }
+
+    /// Debounced contact of limb `i`.
+    pub fn detected(&self, i: usize) -> bool {
+        self.contact.detected[i]
+    }
+
+    /// Limb `i` has landed in the current phase, at this reference position.
+    pub fn landed_at(&self, i: usize) -> Option<Vector3<f64>> {
+        self.contact.landed[i].then_some(self.contact.landing_pos[i])
+    }
+
+    /// Debounced contact detection from the measured normal forces.
+    pub fn sense(&mut self, input: &StepInput, schedule: &Schedule, params: &Params) {
+        if !input.contact_sensing {
+            self.contact.detected = schedule.plan.in_contact(self.current);
+            return;
+        }
+        let need = params.contact_debounce.max(1);
+        for i in 0..LIMB_COUNT {
+            let fnorm = input.wrench[i]
+                .force
+                .dot(&schedule.contact_normal(i, self.current));
+            let c = &mut self.contact;
+            c.count[i] = if fnorm > params.contact_threshold {
+                c.count[i].saturating_add(1)
+            } else {
+                0
+            };
+            c.detected[i] = c.count[i] >= need;
+        }
+    }
+
+    /// The timing adjustment at time `t`: end, extend or keep the current phase (module doc),
+    /// moving the schedule's phase ends and landed contacts and re-targeting the CoM-height
+    /// offset. `limb_pos` are the limbs' reference positions (of the previous cycle), where a
+    /// limb detected now has landed; `height_offset` is the modification's CoM height offset.
+    #[allow(clippy::too_many_arguments)]
+    pub fn adjust(
+        &mut self,
+        t: f64,
+        sensing: bool,
+        schedule: &mut Schedule,
+        height: &mut HeightOffset,
+        limb_pos: &[Vector3<f64>; LIMB_COUNT],
+        height_offset: f64,
+        params: &Params,
+    ) -> TimelineChange {
+        let dt = params.dt;
+        let mut changed = TimelineChange::None;
+        let mut landing_ctx = Landing {
+            schedule,
+            height,
+            t,
+            height_offset,
+        };
+        while self.current + 1 < landing_ctx.schedule.len() {
+            let j = self.current;
+            let schedule = &mut *landing_ctx.schedule;
+            let end = schedule.end(j);
+            let landing = schedule.landing_limbs(j);
+            let any = landing.iter().any(|&l| l);
+            if !any || !sensing {
+                if t >= end - EPS {
+                    if any {
+                        for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
+                            self.contact.landing_pos[i] = limb_pos[i];
+                        }
+                        let moved = landing_ctx.finish(&mut self.contact, j, &landing);
+                        changed = changed.and(TimelineChange::moved(moved));
+                    }
+                    self.enter_phase(j + 1);
+                    continue;
+                }
+                break;
+            }
+            // A detection counts as the landing only inside the acceptable landing time
+            // [t_min, t_max] and after the limb was seen unloaded in this phase: the force of
+            // the lift-off (or a plant's transient at it) is not a landing.
+            let (t_min, _, t_max) = schedule.phase_limits(j, params.timing_margin);
+            let window = t >= t_min - EPS;
+            for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
+                let c = &mut self.contact;
+                if !c.detected[i] {
+                    c.unloaded_seen[i] = true;
+                } else if window && c.unloaded_seen[i] && !c.landed[i] {
+                    c.landed[i] = true;
+                    c.landing_pos[i] = limb_pos[i];
+                }
+            }
+            let all = (0..LIMB_COUNT).all(|i| !landing[i] || self.contact.landed[i]);
+            if all {
+                let new_end = t.max(t_min);
+                if (new_end - end).abs() > EPS {
+                    self.shift += new_end - end;
+                    schedule.set_end(j, new_end);
+                    changed = TimelineChange::Other;
+                }
+                if t >= new_end - EPS {
+                    let moved = landing_ctx.finish(&mut self.contact, j, &landing);
+                    changed = changed.and(TimelineChange::moved(moved));
+                    self.enter_phase(j + 1);
+                    continue;
+                }
+                break;
+            }
+            if t < end - EPS {
+                break;
+            }
+            if end + EPS < t_max {
+                // No contact yet: extend by one ΔT (never past the maximum).
+                let new_end = (t + dt).min(t_max);
+                self.shift += new_end - end;
+                schedule.set_end(j, new_end);
+                changed = changed.and(TimelineChange::Extended {
+                    phase: j,
+                    old_end: end,
+                    new_end,
+                });
+                break;
+            }
+            // Maximum reached without contact: report and move on, landing where the limb is.
+            self.missed += 1;
+            for i in (0..LIMB_COUNT).filter(|&i| landing[i] && !self.contact.landed[i]) {
+                self.contact.landing_pos[i] = limb_pos[i];
+            }
+            let moved = landing_ctx.finish(&mut self.contact, j, &landing);
+            changed = changed.and(TimelineChange::moved(moved));
+            self.enter_phase(j + 1);
+        }
+        changed
+    }
+
+    fn enter_phase(&mut self, j: usize) {
+        self.current = j;
+        let c = &mut self.contact;
+        c.landed = [false; LIMB_COUNT];
+        c.unloaded_seen = [false; LIMB_COUNT];
+    }
+}
+
+/// What a landing changes: the schedule's contacts and the CoM-height offset.
+struct Landing<'a> {
+    schedule: &'a mut Schedule,
+    height: &'a mut HeightOffset,
+    t: f64,
+    height_offset: f64,
+}
+
+impl Landing<'_> {
+    /// Landings at the end of phase `j`: the contacts of the landed limbs move (along the
+    /// normal) to where they landed, and the CoM height of the next step is corrected by the
+    /// ratio-weighted average landing height error (§III-C). Returns true if anything moved.
+    fn finish(&mut self, contact: &mut ContactState, j: usize, landing: &[bool; LIMB_COUNT]) -> bool {
+        let plan = &mut self.schedule.plan;
+        let mut moved = false;
+        for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
+            let Some(c) = &plan.phases[j + 1].contacts[i] else {
+                continue;
+            };
+            let err = (contact.landing_pos[i] - c.position).dot(&c.normal);
+            contact.height_error[i] = err * c.normal.z;
+            if err.abs() > 1e-12 {
+                let delta = c.normal * err;
+                for p in plan.phases[j + 1..].iter_mut() {
+                    match &mut p.contacts[i] {
+                        Some(c) => c.position += delta,
+                        None => break,
+                    }
+                }
+                moved = true;
+            }
+        }
+        if moved {
+            let next = &plan.phases[j + 1];
+            let target: f64 = (0..LIMB_COUNT)
+                .filter_map(|i| {
+                    next.contacts[i]
+                        .as_ref()
+                        .map(|c| c.ratio.z * contact.height_error[i])
+                })
+                .sum();
+            let t1 = self.schedule.end(j + 1);
+            self.height.retarget(self.t, target + self.height_offset, t1);
+        }
+        moved
+    }
+}

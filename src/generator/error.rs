@@ -1,0 +1,64 @@
+//! Why the generator refused something: a parameter set or plan at construction or replan
+//! ([`GeneratorError`]), or the input of one control cycle ([`StepError`]). Every variant
+//! names the cause; after an error the generator is untouched.
+
+use super::params::ParamError;
+use super::plan::PlanError;
+
+/// Why the generator could not be built or a plan could not be accepted.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GeneratorError {
+    /// Invalid parameter.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// Invalid plan.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    /// The plan is valid on its own but gives an impossible pendulum at some instant.
+    #[error("plan phase {phase} (line {line}) at t = {time:.3} s: {message}")]
+    Dynamics {
+        /// Phase index.
+        phase: usize,
+        /// TOML line of the phase (0 if unknown).
+        line: usize,
+        /// Time of the offending sample [s].
+        time: f64,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// Why one control cycle was refused. The generator state is untouched.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StepError {
+    /// A measured wrench component is NaN or infinite.
+    #[error("measured wrench of limb `{limb}`, component `{component}` is not finite ({value})")]
+    NonFinite {
+        /// Limb name.
+        limb: &'static str,
+        /// `force.x` … `moment.z`.
+        component: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A measured normal force pulls (below −contact_threshold along the contact normal).
+    #[error(
+        "measured wrench of limb `{limb}`: normal force {value} N pulls on the surface (< −{threshold} N)"
+    )]
+    NegativeNormal {
+        /// Limb name.
+        limb: &'static str,
+        /// Normal component f·n [N].
+        value: f64,
+        /// The tolerance band (the contact threshold) [N].
+        threshold: f64,
+    },
+    /// A modification input is NaN or infinite.
+    #[error("modification input `{field}` is not finite ({value})")]
+    NonFiniteModification {
+        /// Field name.
+        field: &'static str,
+        /// The value.
+        value: f64,
+    },
+}

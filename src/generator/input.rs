@@ -1,0 +1,86 @@
+//! The per-cycle input of [`super::Generator::step`]: the measured contact wrenches and the
+//! online modification of the plan, and the check that refuses a bad one before anything
+//! changes.
+
+use super::distribution::WRENCH_COMPONENTS;
+use super::error::StepError;
+use super::limb::{Limb, LIMB_COUNT};
+use super::wrench::Wrench;
+use nalgebra::Vector3;
+
+/// Online modification of the plan requested through the per-cycle input. Values are
+/// offsets from the plan as loaded (absolute, not increments): setting the same value
+/// again changes nothing; setting 0 undoes the change if the affected phase has not begun.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Modification {
+    /// Offset added to the position of the next landing (next limb to make contact) [m].
+    pub next_landing_offset: Vector3<f64>,
+    /// Change of the current phase's duration [s] (clamped to its min/max).
+    pub current_duration_change: f64,
+    /// Change of the next phase's duration [s] (clamped to its min/max).
+    pub next_duration_change: f64,
+    /// Offset added to every CoM height waypoint from now on [m].
+    pub com_height_offset: f64,
+}
+
+/// Per-cycle input: the measured contact wrench of each limb (world frame) and the online
+/// modification.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct StepInput {
+    /// Measured wrench per limb (index = `Limb::index`).
+    pub wrench: [Wrench; LIMB_COUNT],
+    /// `false`: `wrench` is not used for contact detection (it must still be finite) and every
+    /// contact happens exactly as planned.
+    pub contact_sensing: bool,
+    /// Online modification of the plan.
+    pub modification: Modification,
+}
+
+impl StepInput {
+    /// Refuse an input before anything changes: every measured wrench component and every
+    /// modification finite, and with sensing no limb pulling on its surface (normal force
+    /// below −`threshold` along `normal(limb index)`).
+    pub(super) fn check(
+        &self,
+        normal: impl Fn(usize) -> Vector3<f64>,
+        threshold: f64,
+    ) -> Result<(), StepError> {
+        for l in Limb::ALL {
+            let w = &self.wrench[l.index()];
+            for (k, v) in w.force.iter().chain(w.moment.iter()).enumerate() {
+                if !v.is_finite() {
+                    return Err(StepError::NonFinite {
+                        limb: l.plan_name(),
+                        component: WRENCH_COMPONENTS[k],
+                        value: *v,
+                    });
+                }
+            }
+            if self.contact_sensing {
+                let fnorm = w.force.dot(&normal(l.index()));
+                if fnorm < -threshold {
+                    return Err(StepError::NegativeNormal {
+                        limb: l.plan_name(),
+                        value: fnorm,
+                        threshold,
+                    });
+                }
+            }
+        }
+        let m = &self.modification;
+        let fields = [
+            ("next_landing_offset.x", m.next_landing_offset.x),
+            ("next_landing_offset.y", m.next_landing_offset.y),
+            ("next_landing_offset.z", m.next_landing_offset.z),
+            ("current_duration_change", m.current_duration_change),
+            ("next_duration_change", m.next_duration_change),
+            ("com_height_offset", m.com_height_offset),
+        ];
+        for (field, value) in fields {
+            if !value.is_finite() {
+                return Err(StepError::NonFiniteModification { field, value });
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,164 @@
+//! What the generator outputs for one instant.
+
+use super::contact_timing::ContactTiming;
+use super::distribution::{DistributionResult, QpStatus};
+use super::limb::LIMB_COUNT;
+use super::long_term::{LongTermState, NodeDynamics};
+use super::sampler::PlanSample;
+use super::swing::LimbRef;
+use super::wrench::Wrench;
+use nalgebra::Vector3;
+
+/// Output of one limb.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LimbOutput {
+    /// Limb in contact according to the plan at this time.
+    pub in_contact: bool,
+    /// Contact detected from the measured wrench (debounced); equals `in_contact` without sensing.
+    pub contact_detected: bool,
+    /// Reference position [m]: the contact position while in contact, else the swing trajectory.
+    pub position: Vector3<f64>,
+    /// Reference velocity [m/s].
+    pub velocity: Vector3<f64>,
+    /// Force distribution ratio (α_x, α_y, α_z), eq. 12.
+    pub ratio: Vector3<f64>,
+    /// Reference wrench of the limb (eq. 10-12), moment about `position`.
+    pub wrench: Wrench,
+}
+
+/// Everything the generator outputs for one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Output {
+    /// Time t = k·ΔT [s] these values describe.
+    pub time: f64,
+    /// Control cycles done (k).
+    pub cycle: u64,
+    /// CoM position p_G [m].
+    pub com: Vector3<f64>,
+    /// CoM velocity [m/s].
+    pub com_vel: Vector3<f64>,
+    /// CoM acceleration [m/s²]: horizontal ω²(p − u) (eq. 16), vertical from the height cubic.
+    pub com_acc: Vector3<f64>,
+    /// Generated ZMP u of the short-term trajectory (held over the next cycle) [m];
+    /// z = Σ α_z p_z.
+    pub zmp: Vector3<f64>,
+    /// Planned ZMP (representative point u_k of eq. 17 from the plan) [m].
+    pub planned_zmp: Vector3<f64>,
+    /// Long-term trajectory at this time: [x, ẋ] per horizontal axis.
+    pub long_term: [[f64; 2]; 2],
+    /// ω per horizontal axis (eq. 18) [1/s].
+    pub omega: [f64; 2],
+    /// Current phase index.
+    pub phase: usize,
+    /// Time left in the current phase (nominal end after adjustments) [s].
+    pub phase_time_left: f64,
+    /// Accumulated timing shift of the plan by the contact-timing adjustment [s]
+    /// (negative: ahead of the nominal plan).
+    pub timing_shift: f64,
+    /// Phases that ended at their maximum duration without the expected contact.
+    pub missed_contacts: u32,
+    /// Outcome of the feasible-ZMP force distribution this cycle (a failure keeps the previous
+    /// feasible solution).
+    pub qp_status: QpStatus,
+    /// Feasible ZMP realisable by the current contacts (equals `zmp` when no QP was needed) [m].
+    pub feasible_zmp: Vector3<f64>,
+    /// Per-limb outputs (index = `Limb::index`).
+    pub limbs: [LimbOutput; LIMB_COUNT],
+}
+
+/// The CoM motion of one instant: horizontal from the short-term tracking (eq. 23-26) on the
+/// pendulum of window node 0 (eq. 16: p̈ = ω²(p − u)), vertical from the CoM-height plan.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct ComMotion {
+    pub com: Vector3<f64>,
+    pub com_vel: Vector3<f64>,
+    pub com_acc: Vector3<f64>,
+    pub zmp: Vector3<f64>,
+    pub planned_zmp: Vector3<f64>,
+}
+
+impl ComMotion {
+    /// From the short-term states `[x, ẋ, u]` per axis, node 0's pendulum and the plan now
+    /// (its CoM height and the ZMP height Σ α_z p_z).
+    pub fn of(short: [Vector3<f64>; 2], node: &NodeDynamics, now: &PlanSample) -> Self {
+        let mut m = ComMotion {
+            com: Vector3::zeros(),
+            com_vel: Vector3::zeros(),
+            com_acc: Vector3::zeros(),
+            zmp: Vector3::zeros(),
+            planned_zmp: Vector3::zeros(),
+        };
+        let mut zmp_z = 0.0;
+        for i in 0..LIMB_COUNT {
+            zmp_z += now.alpha[i].z * now.position[i].z;
+        }
+        for a in 0..2 {
+            let st = short[a];
+            m.com[a] = st[0];
+            m.com_vel[a] = st[1];
+            m.zmp[a] = st[2];
+            m.com_acc[a] = node.omega[a] * node.omega[a] * (st[0] - st[2]);
+            m.planned_zmp[a] = node.u[a];
+        }
+        m.zmp.z = zmp_z;
+        m.planned_zmp.z = zmp_z;
+        m.com.z = now.com_z[0];
+        m.com_vel.z = now.com_z[1];
+        m.com_acc.z = now.com_z[2];
+        m
+    }
+}
+
+/// Everything one instant's [`Output`] is assembled from.
+pub(super) struct OutputParts<'a> {
+    pub time: f64,
+    pub cycle: u64,
+    pub phase: usize,
+    pub phase_end: f64,
+    pub timing: &'a ContactTiming,
+    pub motion: &'a ComMotion,
+    pub node: &'a NodeDynamics,
+    pub long_term: &'a LongTermState,
+    pub now: &'a PlanSample,
+    pub limbs: &'a [LimbRef; LIMB_COUNT],
+    pub distribution: &'a DistributionResult,
+}
+
+impl OutputParts<'_> {
+    /// The output of this instant.
+    pub fn output(&self) -> Output {
+        let m = self.motion;
+        let d = self.distribution;
+        let mut o = Output {
+            time: self.time,
+            cycle: self.cycle,
+            phase: self.phase,
+            omega: self.node.omega,
+            phase_time_left: (self.phase_end - self.time).max(0.0),
+            timing_shift: self.timing.shift,
+            missed_contacts: self.timing.missed,
+            com: m.com,
+            com_vel: m.com_vel,
+            com_acc: m.com_acc,
+            zmp: m.zmp,
+            planned_zmp: m.planned_zmp,
+            qp_status: d.status,
+            feasible_zmp: d.zmp,
+            ..Output::default()
+        };
+        for a in 0..2 {
+            o.long_term[a] = self.long_term.x0[a];
+        }
+        for i in 0..LIMB_COUNT {
+            o.limbs[i] = LimbOutput {
+                in_contact: self.now.in_contact[i],
+                contact_detected: self.timing.detected(i),
+                position: self.limbs[i].position,
+                velocity: self.limbs[i].velocity,
+                ratio: self.now.alpha[i],
+                wrench: d.limbs[i],
+            };
+        }
+        o
+    }
+}

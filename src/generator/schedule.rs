@@ -1,0 +1,116 @@
+//! The working plan in time: the plan as loaded plus online modifications and landing
+//! corrections, its actual phase timing ([`Timeline`], moved by the contact-timing
+//! adjustment of §III-C) and the instant at which its t = 0 happened (changes on a replan).
+//! Every stage asks it where and when the contacts are.
+
+use super::limb::LIMB_COUNT;
+use super::plan::Plan;
+use super::sampler::{self, PlanSample};
+use super::timeline::Timeline;
+use nalgebra::Vector3;
+
+/// Height above the last (or next) contact at which a limb without a pending landing is parked [m].
+pub const PARK_HEIGHT: f64 = 0.1;
+
+/// The working plan, its timeline (plan time) and its origin (absolute time of plan t = 0).
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Schedule {
+    pub plan: Plan,
+    pub timeline: Timeline,
+    pub origin: f64,
+}
+
+impl Schedule {
+    /// The plan with its nominal timing, starting at absolute time `origin`.
+    pub fn new(plan: Plan, origin: f64) -> Schedule {
+        let timeline = Timeline::nominal(&plan);
+        Schedule {
+            plan,
+            timeline,
+            origin,
+        }
+    }
+
+    /// Absolute start time of phase `j`.
+    pub fn start(&self, j: usize) -> f64 {
+        self.origin + self.timeline.start(j)
+    }
+
+    /// Absolute end time of phase `j`.
+    pub fn end(&self, j: usize) -> f64 {
+        self.origin + self.timeline.end(j)
+    }
+
+    /// Move the end of phase `j` to absolute time `t_end` (every later phase shifts).
+    pub fn set_end(&mut self, j: usize, t_end: f64) {
+        self.timeline.set_end(j, t_end - self.origin);
+    }
+
+    /// Number of phases.
+    pub fn len(&self) -> usize {
+        self.plan.phases.len()
+    }
+
+    /// The plan sampled at absolute time `t` (no online height offset).
+    pub fn sample(&self, t: f64, hint: &mut usize) -> PlanSample {
+        sampler::sample(&self.plan, &self.timeline, t - self.origin, hint)
+    }
+
+    /// The plan sampled at absolute time `t` as part of phase `j`.
+    pub fn sample_in_phase(&self, j: usize, t: f64) -> PlanSample {
+        sampler::sample_in_phase(&self.plan, &self.timeline, j, t - self.origin)
+    }
+
+    /// Absolute (min, nominal, max) end times of phase `j` for the timing adjustment, with
+    /// the generator's `margin` on top of the phase's own min/max (§III-C).
+    pub fn phase_limits(&self, j: usize, margin: f64) -> (f64, f64, f64) {
+        let p = &self.plan.phases[j];
+        let start = self.start(j);
+        (
+            start + p.min_duration.max(p.duration - margin),
+            start + p.duration,
+            start + p.max_duration.min(p.duration + margin),
+        )
+    }
+
+    /// Limbs that land at the end of phase `j` (in contact in j+1, not in j).
+    pub fn landing_limbs(&self, j: usize) -> [bool; LIMB_COUNT] {
+        let ph = &self.plan.phases;
+        let mut out = [false; LIMB_COUNT];
+        if j + 1 < ph.len() {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = ph[j].contacts[i].is_none() && ph[j + 1].contacts[i].is_some();
+            }
+        }
+        out
+    }
+
+    /// Where limb `i` is at rest in phase `j`: its contact, or parked above its last/next contact.
+    pub fn rest_position(&self, i: usize, j: usize) -> Vector3<f64> {
+        let ph = &self.plan.phases;
+        if let Some(c) = &ph[j].contacts[i] {
+            return c.position;
+        }
+        ph[..j]
+            .iter()
+            .rev()
+            .chain(ph[j..].iter())
+            .find_map(|p| {
+                p.contacts[i]
+                    .as_ref()
+                    .map(|c| c.position + c.normal * PARK_HEIGHT)
+            })
+            .unwrap_or_default()
+    }
+
+    /// Normal of limb `i`'s contact in phase `current`, or of its next one while it swings
+    /// (its last one after the plan's final contact).
+    pub fn contact_normal(&self, i: usize, current: usize) -> Vector3<f64> {
+        let ph = &self.plan.phases;
+        ph[current..]
+            .iter()
+            .chain(ph[..current].iter().rev())
+            .find_map(|p| p.contacts[i].as_ref().map(|c| c.normal))
+            .unwrap_or(Vector3::z())
+    }
+}
