@@ -28,7 +28,7 @@ use super::params::Params;
 use super::schedule::Schedule;
 use nalgebra::Vector3;
 
-/// Time tolerance of the phase-end comparisons [s].
+/// Time tolerance of the phase-end comparisons \[s\].
 pub(super) const EPS: f64 = 1e-9;
 
 /// What the contact-timing adjustment changed in one cycle.

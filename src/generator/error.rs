@@ -21,7 +21,7 @@ pub enum GeneratorError {
         phase: usize,
         /// TOML line of the phase (0 if unknown).
         line: usize,
-        /// Time of the offending sample [s].
+        /// Time of the offending sample \[s\].
         time: f64,
         /// What is wrong.
         message: String,
@@ -48,9 +48,9 @@ pub enum StepError {
     NegativeNormal {
         /// Limb name.
         limb: &'static str,
-        /// Normal component f·n [N].
+        /// Normal component f·n \[N\].
         value: f64,
-        /// The tolerance band (the contact threshold) [N].
+        /// The tolerance band (the contact threshold) \[N\].
         threshold: f64,
     },
     /// A modification input is NaN or infinite.

@@ -5,7 +5,7 @@
 
 use super::cubic::Hermite;
 
-/// Time over which a CoM height offset (input or replan) is blended in [s].
+/// Time over which a CoM height offset (input or replan) is blended in \[s\].
 pub const HEIGHT_BLEND_TIME: f64 = 1.0;
 
 /// Smooth CoM-height offset: cubic Hermite from (value, rate) at t0 to (target, 0) at t1.

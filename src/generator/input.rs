@@ -13,18 +13,31 @@ use nalgebra::Vector3;
 /// again changes nothing; setting 0 undoes the change if the affected phase has not begun.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Modification {
-    /// Offset added to the position of the next landing (next limb to make contact) [m].
+    /// Offset added to the position of the next landing (next limb to make contact) \[m\].
     pub next_landing_offset: Vector3<f64>,
-    /// Change of the current phase's duration [s] (clamped to its min/max).
+    /// Change of the current phase's duration \[s\] (clamped to its min/max).
     pub current_duration_change: f64,
-    /// Change of the next phase's duration [s] (clamped to its min/max).
+    /// Change of the next phase's duration \[s\] (clamped to its min/max).
     pub next_duration_change: f64,
-    /// Offset added to every CoM height waypoint from now on [m].
+    /// Offset added to every CoM height waypoint from now on \[m\].
     pub com_height_offset: f64,
 }
 
 /// Per-cycle input: the measured contact wrench of each limb (world frame) and the online
 /// modification.
+///
+/// A refused input leaves the generator untouched:
+///
+/// ```
+/// use multicontact_com::{Generator, Params, Plan, StepError, StepInput};
+///
+/// let mut g = Generator::new(Params::default(), Plan::default_plan()).unwrap();
+/// let mut input = StepInput::default();
+/// input.modification.com_height_offset = f64::NAN;
+/// let before = *g.output();
+/// assert!(matches!(g.step(&input), Err(StepError::NonFiniteModification { field: "com_height_offset", .. })));
+/// assert_eq!(*g.output(), before);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StepInput {
     /// Measured wrench per limb (index = `Limb::index`).

@@ -11,7 +11,7 @@ use super::schedule::Schedule;
 use super::swing::{LimbRef, Swing, SwingTarget};
 use nalgebra::Vector3;
 
-/// Shortest transfer time left when a swing is re-planned mid-phase [s].
+/// Shortest transfer time left when a swing is re-planned mid-phase \[s\].
 pub const MIN_TRANSFER_TIME: f64 = 0.15;
 const NO_PHASE: usize = usize::MAX;
 

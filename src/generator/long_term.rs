@@ -34,9 +34,9 @@ pub const RENORM: usize = 16;
 /// Dynamics of one window node k for both horizontal axes (index 0 = x, 1 = y).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NodeDynamics {
-    /// u_k, eq. 17 (representative point incl. the σ term) [m].
+    /// u_k, eq. 17 (representative point incl. the σ term) \[m\].
     pub u: [f64; 2],
-    /// ω_k, eq. 18 [1/s].
+    /// ω_k, eq. 18 \[1/s\].
     pub omega: [f64; 2],
 }
 

@@ -12,11 +12,11 @@
 //!               (§IV-A, eq. 4-7) ─▶ output
 //! ```
 //!
-//! Stages are types that own their state and invariant ([`schedule`] the working plan in
-//! time, [`contact_timing`] §III-C, [`window`] the long-term window with its invariant
-//! "cache = re-sampled plan", [`height_offset`] online CoM-height offsets, [`limb_refs`] swing
-//! references, [`modification`], [`distribution`]), and pass their results to the next stage as
-//! values. The methods of the paper they use are the public modules: [`long_term`]
+//! Stages are types that own their state and invariant (private modules: `schedule` the
+//! working plan in time, `contact_timing` §III-C, `window` the long-term window with its
+//! invariant "cache = re-sampled plan", `height_offset` online CoM-height offsets,
+//! `limb_refs` swing references, `modification`; and [`distribution`]), and pass their
+//! results to the next stage as values. The methods of the paper they use are the public modules: [`long_term`]
 //! (eq. 17-22), [`short_term`] (eq. 23-26), [`height`] (CoM height waypoints), [`ratio`]
 //! (eq. 12-13), [`sampler`] (the plan at one instant), [`timeline`], [`swing`], [`wrench`]
 //! (eq. 3, 10-12).
@@ -258,7 +258,7 @@ impl Generator {
         &self.schedule.timeline
     }
 
-    /// Time at which the plan in force started [s] (0 unless replanned).
+    /// Time at which the plan in force started \[s\] (0 unless replanned).
     pub fn plan_origin(&self) -> f64 {
         self.schedule.origin
     }
@@ -268,7 +268,7 @@ impl Generator {
         &self.output
     }
 
-    /// Current time k·ΔT [s].
+    /// Current time k·ΔT \[s\].
     pub fn time(&self) -> f64 {
         self.cycle as f64 * self.params.dt
     }

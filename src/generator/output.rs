@@ -16,9 +16,9 @@ pub struct LimbOutput {
     pub in_contact: bool,
     /// Contact detected from the measured wrench (debounced); equals `in_contact` without sensing.
     pub contact_detected: bool,
-    /// Reference position [m]: the contact position while in contact, else the swing trajectory.
+    /// Reference position \[m\]: the contact position while in contact, else the swing trajectory.
     pub position: Vector3<f64>,
-    /// Reference velocity [m/s].
+    /// Reference velocity \[m/s\].
     pub velocity: Vector3<f64>,
     /// Force distribution ratio (α_x, α_y, α_z), eq. 12.
     pub ratio: Vector3<f64>,
@@ -29,30 +29,30 @@ pub struct LimbOutput {
 /// Everything the generator outputs for one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Output {
-    /// Time t = k·ΔT [s] these values describe.
+    /// Time t = k·ΔT \[s\] these values describe.
     pub time: f64,
     /// Control cycles done (k).
     pub cycle: u64,
-    /// CoM position p_G [m].
+    /// CoM position p_G \[m\].
     pub com: Vector3<f64>,
-    /// CoM velocity [m/s].
+    /// CoM velocity \[m/s\].
     pub com_vel: Vector3<f64>,
     /// CoM acceleration [m/s²]: horizontal ω²(p − u) (eq. 16), vertical from the height cubic.
     pub com_acc: Vector3<f64>,
-    /// Generated ZMP u of the short-term trajectory (held over the next cycle) [m];
+    /// Generated ZMP u of the short-term trajectory (held over the next cycle) \[m\];
     /// z = Σ α_z p_z.
     pub zmp: Vector3<f64>,
-    /// Planned ZMP (representative point u_k of eq. 17 from the plan) [m].
+    /// Planned ZMP (representative point u_k of eq. 17 from the plan) \[m\].
     pub planned_zmp: Vector3<f64>,
     /// Long-term trajectory at this time: [x, ẋ] per horizontal axis.
     pub long_term: [[f64; 2]; 2],
-    /// ω per horizontal axis (eq. 18) [1/s].
+    /// ω per horizontal axis (eq. 18) \[1/s\].
     pub omega: [f64; 2],
     /// Current phase index.
     pub phase: usize,
-    /// Time left in the current phase (nominal end after adjustments) [s].
+    /// Time left in the current phase (nominal end after adjustments) \[s\].
     pub phase_time_left: f64,
-    /// Accumulated timing shift of the plan by the contact-timing adjustment [s]
+    /// Accumulated timing shift of the plan by the contact-timing adjustment \[s\]
     /// (negative: ahead of the nominal plan).
     pub timing_shift: f64,
     /// Phases that ended at their maximum duration without the expected contact.
@@ -60,7 +60,7 @@ pub struct Output {
     /// Outcome of the feasible-ZMP force distribution this cycle (a failure keeps the previous
     /// feasible solution).
     pub qp_status: QpStatus,
-    /// Feasible ZMP realisable by the current contacts (equals `zmp` when no QP was needed) [m].
+    /// Feasible ZMP realisable by the current contacts (equals `zmp` when no QP was needed) \[m\].
     pub feasible_zmp: Vector3<f64>,
     /// Per-limb outputs (index = `Limb::index`).
     pub limbs: [LimbOutput; LIMB_COUNT],

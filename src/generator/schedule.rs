@@ -9,7 +9,7 @@ use super::sampler::{self, PlanSample};
 use super::timeline::Timeline;
 use nalgebra::Vector3;
 
-/// Height above the last (or next) contact at which a limb without a pending landing is parked [m].
+/// Height above the last (or next) contact at which a limb without a pending landing is parked \[m\].
 pub const PARK_HEIGHT: f64 = 0.1;
 
 /// The working plan, its timeline (plan time) and its origin (absolute time of plan t = 0).

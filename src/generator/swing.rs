@@ -11,25 +11,25 @@ use nalgebra::Vector3;
 /// Reference position and velocity of one limb.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LimbRef {
-    /// Position [m].
+    /// Position \[m\].
     pub position: Vector3<f64>,
-    /// Velocity [m/s].
+    /// Velocity \[m/s\].
     pub velocity: Vector3<f64>,
 }
 
 /// Where a swing segment goes.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SwingTarget {
-    /// Landing (or parking) point B [m].
+    /// Landing (or parking) point B \[m\].
     pub point: Vector3<f64>,
     /// Unit surface normal at B.
     pub normal: Vector3<f64>,
     /// `Some((t_a, t_nom))` for a landing: the approach starts at t_a and crosses B at the
     /// nominal landing time t_nom; `None` for parking (arrive at rest at `arrive`).
     pub landing: Option<(f64, f64)>,
-    /// Arrival time at the approach start (landing) or at the parking point [s].
+    /// Arrival time at the approach start (landing) or at the parking point \[s\].
     pub arrive: f64,
-    /// Lift height added mid-transfer along the normal [m].
+    /// Lift height added mid-transfer along the normal \[m\].
     pub lift: f64,
 }
 
@@ -39,7 +39,7 @@ pub struct SwingTarget {
 pub struct Swing {
     /// Anchor: state at `t0`.
     pub anchor: LimbRef,
-    /// Anchor time [s].
+    /// Anchor time \[s\].
     pub t0: f64,
     /// Target.
     pub target: SwingTarget,
@@ -60,7 +60,7 @@ impl Swing {
         }
     }
 
-    /// Reference at time `t` for approach speed `speed` [m/s].
+    /// Reference at time `t` for approach speed `speed` \[m/s\].
     pub fn at(&self, t: f64, speed: f64) -> LimbRef {
         let t1 = self.target.arrive;
         if t >= t1 || t1 - self.t0 <= 1e-9 {

@@ -14,9 +14,9 @@ use nalgebra::Vector3;
 /// Force and moment of one limb (world frame; moment about the contact position p_i).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Wrench {
-    /// Force f_i [N].
+    /// Force f_i \[N\].
     pub force: Vector3<f64>,
-    /// Moment n_i [N·m].
+    /// Moment n_i \[N·m\].
     pub moment: Vector3<f64>,
 }
 

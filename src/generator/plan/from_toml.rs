@@ -17,6 +17,25 @@ impl Plan {
     ///
     /// Syntax and schema errors give [`PlanError::Parse`], semantic errors
     /// [`PlanError::Invalid`], both with the 1-based line of the offending text.
+    ///
+    /// ```
+    /// use multicontact_com::{Plan, PlanError};
+    ///
+    /// let bad = "initial_com_height = 0.8\n\
+    ///            [[phase]]\n\
+    ///            duration = 1.0\n\
+    ///            [phase.contacts.left_foot]\n\
+    ///            position = [0.0, 0.1, 0.0]\n\
+    ///            ratio = 0.7\n";
+    /// match Plan::from_toml_str(bad) {
+    ///     Err(PlanError::Invalid { field, line, .. }) => {
+    ///         // A single contact must carry the whole weight (eq. 13: ratios sum to 1).
+    ///         assert_eq!(field, "phase[0].contacts.left_foot.ratio");
+    ///         assert!(line > 0);
+    ///     }
+    ///     other => panic!("expected a validation error, got {other:?}"),
+    /// }
+    /// ```
     pub fn from_toml_str(text: &str) -> Result<Plan, PlanError> {
         let raw: RawPlan = toml::from_str(text).map_err(|e| PlanError::Parse {
             line: e.span().map_or(0, |s| line_of(text, s.start)),
