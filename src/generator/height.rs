@@ -84,6 +84,11 @@ impl Segment {
         self.end.map(|(t1, _)| t1)
     }
 
+    /// The cubic's ends `(t0, z0, t1, z1)` when there is a later waypoint (`None`: z0 holds).
+    pub fn ends(&self) -> Option<(f64, f64, f64, f64)> {
+        self.end.map(|(t1, z1)| (self.t0, self.z0, t1, z1))
+    }
+
     /// The height changes along the segment (its two waypoints differ).
     pub fn is_ramp(&self) -> bool {
         self.end.is_some_and(|(_, z1)| z1.to_bits() != self.z0.to_bits())

@@ -114,6 +114,7 @@ impl Generator {
     pub fn new(params: Params, plan: Plan) -> Result<Self, GeneratorError> {
         params.validate()?;
         plan.validate()?;
+        plan.check_slopes(params.friction, 0)?;
         let schedule = Schedule::new(plan, 0.0);
         check_dynamics(&params, &schedule.plan, &schedule.timeline)?;
         let mut hint = 0;
@@ -298,6 +299,20 @@ impl Generator {
     pub fn set_params(&mut self, params: Params) -> Result<(), ParamError> {
         self.params.validate_change(&params)?;
         let sigma_changed = params.angular_momentum_rate != self.params.angular_momentum_rate;
+        if params.friction < self.params.friction
+            && self
+                .schedule
+                .plan
+                .check_slopes(params.friction, self.timing.current)
+                .is_err()
+        {
+            return Err(ParamError::OutOfRange {
+                field: "friction",
+                value: params.friction,
+                message: "too low for a contact of the plan in force: the friction cone angle atan(μ) \
+                          must cover the slope of every contact (paper §V)",
+            });
+        }
         if let Err(e) = self.distributor.set_friction(params.friction) {
             return Err(ParamError::OutOfRange {
                 field: "friction",
@@ -321,6 +336,7 @@ impl Generator {
     /// [`HEIGHT_BLEND_TIME`]). On error the old plan keeps running.
     pub fn replan(&mut self, plan: Plan) -> Result<(), GeneratorError> {
         plan.validate()?;
+        plan.check_slopes(self.params.friction, 0)?;
         let t = self.time();
         let schedule = Schedule::new(plan, t);
         check_dynamics(&self.params, &schedule.plan, &schedule.timeline)?;

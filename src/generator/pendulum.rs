@@ -3,11 +3,13 @@
 //! horizontal axis (eq. 18), or why the plan gives none at that instant.
 
 use super::error::GeneratorError;
+use super::height::Segment;
 use super::limb::LIMB_COUNT;
 use super::long_term::NodeDynamics;
 use super::params::Params;
 use super::plan::Plan;
-use super::sampler::{self, PlanSample};
+use super::ratio;
+use super::sampler::PlanSample;
 use super::timeline::Timeline;
 
 /// The part of a window node that comes from the contacts and ratios alone (not from the
@@ -93,15 +95,144 @@ pub(super) fn dyn_err(plan: &Plan, phase: usize, time: f64, message: String) -> 
     }
 }
 
-/// Check the pendulum of eq. 18 is well defined on every ΔT sample of the plan.
+/// Check the pendulum of eq. 18 is well defined at every instant of the plan, phase by phase
+/// in O(1) each (so O(phases), whatever the durations).
+///
+/// Within a phase the CoM height is one cubic step between its waypoints and Σ α p_z one
+/// cubic step per ratio piece (one for a pure transfer phase, one per half otherwise, see
+/// [`ratio`](super::ratio)), so on each piece the pendulum height h(t) = z_G − Σ α p_z
+/// (eq. 18, per axis) is a cubic polynomial of t: its minimum and maximum lie at the piece's
+/// ends or where h' = 0 (a quadratic). z̈_G is linear on the piece: g + z̈_G is smallest at
+/// one of its ends. ω·ΔT ≤ 1 is checked with the largest g + z̈_G over the smallest h
+/// (an upper bound of ω² on the piece). Every candidate instant is evaluated with the same
+/// functions the window samples with.
 pub(super) fn check_dynamics(params: &Params, plan: &Plan, tl: &Timeline) -> Result<(), GeneratorError> {
-    let end = tl.plan_end();
-    let n = (end / params.dt).ceil() as u64 + 1;
-    let mut hint = 0;
-    for k in 0..=n {
-        let t = k as f64 * params.dt;
-        let s = sampler::sample(plan, tl, t, &mut hint);
-        node_dynamics(params, &s).map_err(|m| dyn_err(plan, s.phase, t, m))?;
+    for j in 0..plan.phases.len().min(tl.len()) {
+        check_phase(params, plan, tl, j).map_err(|(t, m)| dyn_err(plan, j, t, m))?;
     }
     Ok(())
+}
+
+/// The check of [`check_dynamics`] on phase `j`; `Err((plan time, message))`.
+fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<(), (f64, String)> {
+    let (start, end) = (tl.start(j), tl.end(j));
+    let seg = Segment::in_phase(plan, tl, j);
+    let pieces: &[(f64, f64)] = if ratio::is_transfer_phase(plan, j) {
+        &[(0.0, 1.0)]
+    } else {
+        &[(0.0, 0.5), (0.5, 1.0)]
+    };
+    let len = end - start;
+    for &(ua, ub) in pieces {
+        let (ta, tb) = (start + ua * len, start + ub * len);
+        // g + z̈ at both ends of the piece (left and right limits inside it).
+        let zdd = |t: f64| match seg.ends() {
+            Some((t0, z0, t1, z1)) if t1 > t0 => {
+                let tau = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
+                (z1 - z0) * (6.0 - 12.0 * tau) / ((t1 - t0) * (t1 - t0))
+            }
+            _ => 0.0,
+        };
+        let (ga, gb) = (params.gravity + zdd(ta), params.gravity + zdd(tb));
+        for (t, gz) in [(ta, ga), (tb, gb)] {
+            if !(gz > 0.0) {
+                return Err((
+                    t,
+                    format!(
+                        "CoM vertical acceleration {:.3} m/s² cancels gravity (g + z̈ must be > 0)",
+                        gz - params.gravity
+                    ),
+                ));
+            }
+        }
+        let gz_max = ga.max(gb);
+        for axis in 0..2 {
+            // Σ α p_z of the axis at phase time τ ∈ [0, 1].
+            let support = |tau: f64| -> f64 {
+                let alpha = ratio::ratio_in_phase(plan, j, tau);
+                let mut s = 0.0;
+                for (i, c) in plan.phases[j].contacts.iter().enumerate() {
+                    if let Some(c) = c {
+                        s += alpha[i][axis] * c.position.z;
+                    }
+                }
+                s
+            };
+            let h = |t: f64| {
+                let tau = if len > 0.0 {
+                    ((t - start) / len).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                seg.at(t)[0] - support(tau)
+            };
+            let (pa, pb) = (support(ua), support(ub));
+            let mut candidates = [ta, tb, f64::NAN, f64::NAN];
+            let roots = critical_times(&seg, ta, tb, pb - pa);
+            candidates[2..].copy_from_slice(&roots);
+            let mut h_min = f64::INFINITY;
+            for &t in candidates.iter().filter(|t| t.is_finite()) {
+                let v = h(t);
+                if !(v >= params.min_pendulum_height) {
+                    return Err((
+                        t,
+                        format!(
+                            "virtual pendulum height z_G − Σα p_z = {v:.4} m on axis {} is below min_pendulum_height {} m",
+                            ["x", "y"][axis],
+                            params.min_pendulum_height
+                        ),
+                    ));
+                }
+                h_min = h_min.min(v);
+            }
+            let omega = (gz_max / h_min).sqrt();
+            if !(omega * params.dt <= 1.0) {
+                return Err((
+                    ta,
+                    format!(
+                        "ω·ΔT = {:.3} > 1: control period too long for this pendulum",
+                        omega * params.dt
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Interior instants of the piece [ta, tb] where h' = 0, for h = z_G − (P_a + ΔP·s(τ_p)),
+/// z_G = z0 + Δz·s(τ_z), s(x) = 3x² − 2x³: with s'(x) = 6x(1 − x) the condition
+/// Δz/T · τ_z(1 − τ_z) = ΔP/L · τ_p(1 − τ_p) is a quadratic in t. `NaN` for no root.
+fn critical_times(seg: &Segment, ta: f64, tb: f64, dp: f64) -> [f64; 2] {
+    let lp = tb - ta;
+    if !(lp > 0.0) {
+        return [f64::NAN; 2];
+    }
+    // f(t) = c1 (t − T0)(T1 − t) − c2 (t − ta)(tb − t), c1 = Δz/T³, c2 = ΔP/L³.
+    let (c1, t0, t1) = match seg.ends() {
+        Some((t0, z0, t1, z1)) if t1 > t0 => ((z1 - z0) / (t1 - t0).powi(3), t0, t1),
+        _ => (0.0, 0.0, 0.0),
+    };
+    let c2 = dp / lp.powi(3);
+    let a = c2 - c1;
+    let b = c1 * (t0 + t1) - c2 * (ta + tb);
+    let c = c2 * ta * tb - c1 * t0 * t1;
+    let mut out = [f64::NAN; 2];
+    let inside = |t: f64| if t > ta && t < tb { t } else { f64::NAN };
+    if a.abs() <= 1e-300 {
+        if b.abs() > 1e-300 {
+            out[0] = inside(-c / b);
+        }
+        return out;
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return out;
+    }
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    out[0] = inside(q / a);
+    if q != 0.0 {
+        out[1] = inside(c / q);
+    }
+    out
 }

@@ -3,7 +3,8 @@
 
 use super::super::limb::{Limb, LIMB_COUNT};
 use super::model::{
-    default_vertices, Contact, Phase, Plan, DEFAULT_MARGIN, DEFAULT_STEP_HEIGHT, MAX_VERTICES,
+    default_vertices, Contact, Phase, Plan, DEFAULT_MARGIN, DEFAULT_STEP_HEIGHT, MAX_DEFAULT_MARGIN,
+    MAX_VERTICES,
 };
 use super::validate::{all_finite, check_polygon, fmt_vec, ContactField, Field, PlanError};
 use nalgebra::{Vector2, Vector3};
@@ -37,19 +38,38 @@ impl Plan {
     /// }
     /// ```
     pub fn from_toml_str(text: &str) -> Result<Plan, PlanError> {
+        let index = LineIndex::of(text);
         let raw: RawPlan = toml::from_str(text).map_err(|e| PlanError::Parse {
-            line: e.span().map_or(0, |s| line_of(text, s.start)),
+            line: e.span().map_or(0, |s| index.line(s.start)),
             message: e.message().to_string(),
         })?;
-        let (plan, lines) = convert(text, raw)?;
+        let (plan, lines) = convert(&index, raw)?;
         plan.validate_with(&|f| lines.line(f))?;
         Ok(plan)
     }
 }
 
-fn line_of(text: &str, offset: usize) -> usize {
-    let end = offset.min(text.len());
-    1 + text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count()
+/// The 1-based line of a byte offset, by binary search over the line starts (a plan of N
+/// phases has O(N) fields: looking each up by counting newlines would be O(N²)).
+struct LineIndex {
+    /// Byte offset of every '\n'.
+    newlines: Vec<usize>,
+}
+
+impl LineIndex {
+    fn of(text: &str) -> Self {
+        LineIndex {
+            newlines: text
+                .bytes()
+                .enumerate()
+                .filter_map(|(i, b)| (b == b'\n').then_some(i))
+                .collect(),
+        }
+    }
+
+    fn line(&self, offset: usize) -> usize {
+        1 + self.newlines.partition_point(|&n| n < offset)
+    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -220,8 +240,8 @@ fn to_polygon(v: &[[f64; 2]]) -> Vec<Vector2<f64>> {
 
 /// Turn the raw TOML into a `Plan` plus the line of every field. Checks only what is needed
 /// to build the plan (normals, vertex counts, derived min); the rest is `validate_with`.
-fn convert(text: &str, raw: RawPlan) -> Result<(Plan, Lines), PlanError> {
-    let line = |s: std::ops::Range<usize>| line_of(text, s.start);
+fn convert(index: &LineIndex, raw: RawPlan) -> Result<(Plan, Lines), PlanError> {
+    let line = |s: std::ops::Range<usize>| index.line(s.start);
     let mut lines = Lines {
         initial_com_height: line(raw.initial_com_height.span()),
         ..Lines::default()
@@ -233,10 +253,10 @@ fn convert(text: &str, raw: RawPlan) -> Result<(Plan, Lines), PlanError> {
         Some(m) => {
             lines.default_margin = line(m.span());
             let v = *m.get_ref();
-            if !v.is_finite() || v < 0.0 {
+            if !v.is_finite() || !(0.0..=MAX_DEFAULT_MARGIN).contains(&v) {
                 return Err(Field::DefaultMargin.error(
                     lines.default_margin,
-                    format!("default margin must be finite and >= 0 s, got {v}"),
+                    format!("default margin must be finite, >= 0 and <= {MAX_DEFAULT_MARGIN} s, got {v}"),
                 ));
             }
             v

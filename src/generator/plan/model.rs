@@ -25,6 +25,28 @@ pub const DEFAULT_FOOT_VERTICES: [[f64; 2]; 4] = [[0.12, 0.07], [-0.12, 0.07], [
 /// Built-in hand polygon (limb frame, counter-clockwise): the finger triangle (paper Fig. 11).
 pub const DEFAULT_HAND_VERTICES: [[f64; 2]; 3] = [[0.05, 0.0], [-0.03, 0.04], [-0.03, -0.04]];
 
+// ---- physical ranges of the plan fields (checked by `Plan::validate`) ------------------
+
+/// Most phases a plan may have (plan loading, validation and the dynamics check are O(phases)).
+pub const MAX_PHASES: usize = 10_000;
+/// Longest phase (nominal and maximum duration) \[s\].
+pub const MAX_PHASE_DURATION: f64 = 3600.0;
+/// Largest |x| and |y| of a contact position \[m\].
+pub const MAX_HORIZONTAL_POSITION: f64 = 1000.0;
+/// Largest |z| of a contact position, and largest CoM height \[m\].
+pub const MAX_VERTICAL_POSITION: f64 = 100.0;
+/// Largest horizontal distance of a new contact from the nearest contact of the previous
+/// phase (the support it steps from) \[m\].
+pub const MAX_STEP_LENGTH: f64 = 1.5;
+/// Largest height difference of a new contact to the nearest contact of the previous phase \[m\].
+pub const MAX_STEP_RISE: f64 = 1.0;
+/// Largest swing height `step_height` \[m\].
+pub const MAX_SWING_HEIGHT: f64 = 0.5;
+/// Largest `default_margin` \[s\].
+pub const MAX_DEFAULT_MARGIN: f64 = 2.0;
+/// Largest distance of a contact-polygon vertex from the contact origin \[m\].
+pub const MAX_POLYGON_RADIUS: f64 = 1.0;
+
 /// One limb's contact during a phase.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Contact {

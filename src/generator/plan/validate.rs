@@ -3,7 +3,9 @@
 
 use super::super::limb::{Limb, LIMB_COUNT};
 use super::model::{
-    is_subset, signed_area, Contact, Phase, Plan, MAX_VERTICES, MIN_POLYGON_AREA, RATIO_SUM_TOLERANCE,
+    is_subset, signed_area, Contact, Phase, Plan, MAX_HORIZONTAL_POSITION, MAX_PHASES, MAX_PHASE_DURATION,
+    MAX_POLYGON_RADIUS, MAX_STEP_LENGTH, MAX_STEP_RISE, MAX_SWING_HEIGHT, MAX_VERTICAL_POSITION,
+    MAX_VERTICES, MIN_POLYGON_AREA, RATIO_SUM_TOLERANCE,
 };
 use nalgebra::{Matrix3, Vector2};
 use std::fmt::Write as _;
@@ -20,7 +22,7 @@ pub enum PlanError {
         message: String,
     },
     /// A semantic check failed.
-    #[error("plan phase {phase} (line {line}), field `{field}`: {message}")]
+    #[error("{}", invalid_text(*phase, *line, field, message))]
     Invalid {
         /// 0-based phase index (usize::MAX for plan-level fields).
         phase: usize,
@@ -36,6 +38,20 @@ pub enum PlanError {
 
 /// Phase index used in [`PlanError::Invalid`] for plan-level fields.
 pub const PLAN_LEVEL: usize = usize::MAX;
+
+/// `plan phase 3 (line 41), field `…`: …`; a plan-level field names no phase, an unknown
+/// line (0) is left out.
+fn invalid_text(phase: usize, line: usize, field: &str, message: &str) -> String {
+    let mut s = String::from("plan");
+    if phase != PLAN_LEVEL {
+        let _ = write!(s, " phase {phase}");
+    }
+    if line > 0 {
+        let _ = write!(s, " (line {line})");
+    }
+    let _ = write!(s, ", field `{field}`: {message}");
+    s
+}
 
 impl Plan {
     /// Check every rule of the plan format (see the module documentation).
@@ -54,23 +70,32 @@ impl Plan {
 
         // Plan-level fields.
         let z0 = self.initial_com_height;
-        if !z0.is_finite() || z0 <= 0.0 {
+        if !z0.is_finite() || z0 <= 0.0 || z0 > MAX_VERTICAL_POSITION {
             return fail(
                 Field::InitialComHeight,
-                format!("CoM height must be finite and > 0 m, got {z0}"),
+                format!("CoM height must be finite, > 0 and <= {MAX_VERTICAL_POSITION} m, got {z0}"),
             );
         }
         let h = self.step_height;
-        if !h.is_finite() || h < 0.0 {
+        if !h.is_finite() || !(0.0..=MAX_SWING_HEIGHT).contains(&h) {
             return fail(
                 Field::StepHeight,
-                format!("step height must be finite and >= 0 m, got {h}"),
+                format!("step height must be finite, >= 0 and <= {MAX_SWING_HEIGHT} m, got {h}"),
             );
         }
         if self.phases.is_empty() {
             return fail(
                 Field::Phases,
                 "the plan has no phases; add at least one `[[phase]]` table".to_string(),
+            );
+        }
+        if self.phases.len() > MAX_PHASES {
+            return fail(
+                Field::Phases,
+                format!(
+                    "the plan has {} phases; at most {MAX_PHASES} are accepted",
+                    self.phases.len()
+                ),
             );
         }
 
@@ -84,14 +109,46 @@ impl Plan {
     }
 }
 
+impl Plan {
+    /// Every contact from phase `from` on carries a vertical reaction within friction: the
+    /// angle between its normal and the vertical is at most the friction cone's angle
+    /// atan(μ). The method (force distribution ratio of the vertical force, eq. 10-12) needs
+    /// such surfaces (paper §V); a steeper one is an error naming the contact and the angles.
+    pub fn check_slopes(&self, friction: f64, from: usize) -> Result<(), PlanError> {
+        let limit = friction.atan();
+        for (j, phase) in self.phases.iter().enumerate().skip(from) {
+            for limb in Limb::ALL {
+                let Some(c) = &phase.contacts[limb.index()] else {
+                    continue;
+                };
+                let slope = c.normal.z.clamp(-1.0, 1.0).acos();
+                if slope > limit + 1e-12 {
+                    return Err(Field::Contact(j, limb, ContactField::Normal).error(
+                        phase.line,
+                        format!(
+                            "the surface under {limb} slopes {:.1}° (normal {}), more than the friction \
+                             cone angle atan(μ = {friction}) = {:.1}°: the method needs surfaces that \
+                             carry a vertical reaction (paper §V)",
+                            slope.to_degrees(),
+                            fmt_vec(c.normal.as_slice()),
+                            limit.to_degrees()
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 type Fail<'a> = dyn Fn(Field, String) -> Result<(), PlanError> + 'a;
 
 fn validate_phase(j: usize, phase: &Phase, fail: &Fail<'_>) -> Result<(), PlanError> {
     let (d, lo, hi) = (phase.duration, phase.min_duration, phase.max_duration);
-    if !d.is_finite() || d <= 0.0 {
+    if !d.is_finite() || d <= 0.0 || d > MAX_PHASE_DURATION {
         return fail(
             Field::Duration(j),
-            format!("duration must be finite and > 0 s, got {d}"),
+            format!("duration must be finite, > 0 and <= {MAX_PHASE_DURATION} s, got {d}"),
         );
     }
     if !lo.is_finite() || lo <= 0.0 {
@@ -100,10 +157,10 @@ fn validate_phase(j: usize, phase: &Phase, fail: &Fail<'_>) -> Result<(), PlanEr
             format!("minimum duration must be finite and > 0 s, got {lo}"),
         );
     }
-    if !hi.is_finite() {
+    if !hi.is_finite() || hi > MAX_PHASE_DURATION {
         return fail(
             Field::Max(j),
-            format!("maximum duration must be finite, got {hi}"),
+            format!("maximum duration must be finite and at most {MAX_PHASE_DURATION} s, got {hi}"),
         );
     }
     if lo > d {
@@ -119,10 +176,10 @@ fn validate_phase(j: usize, phase: &Phase, fail: &Fail<'_>) -> Result<(), PlanEr
         );
     }
     if let Some(z) = phase.com_height {
-        if !z.is_finite() || z <= 0.0 {
+        if !z.is_finite() || z <= 0.0 || z > MAX_VERTICAL_POSITION {
             return fail(
                 Field::ComHeight(j),
-                format!("CoM height waypoint must be finite and > 0 m, got {z}"),
+                format!("CoM height waypoint must be finite, > 0 and <= {MAX_VERTICAL_POSITION} m, got {z}"),
             );
         }
     }
@@ -177,6 +234,20 @@ fn validate_contact(j: usize, limb: Limb, c: &Contact, fail: &Fail<'_>) -> Resul
         return fail(
             f(ContactField::Position),
             format!("position must be finite, got {}", fmt_vec(c.position.as_slice())),
+        );
+    }
+    let p = c.position;
+    if p.x.abs() > MAX_HORIZONTAL_POSITION
+        || p.y.abs() > MAX_HORIZONTAL_POSITION
+        || p.z.abs() > MAX_VERTICAL_POSITION
+    {
+        return fail(
+            f(ContactField::Position),
+            format!(
+                "position {} is outside the world box |x|, |y| <= {MAX_HORIZONTAL_POSITION} m, \
+                 |z| <= {MAX_VERTICAL_POSITION} m",
+                fmt_vec(p.as_slice())
+            ),
         );
     }
     let n = c.normal;
@@ -271,6 +342,34 @@ fn validate_transition(j: usize, prev: &Phase, cur: &Phase, fail: &Fail<'_>) -> 
         );
     }
     for limb in Limb::ALL {
+        // A new contact steps from the previous phase's support: within reach of it.
+        if let (None, Some(c)) = (&prev.contacts[limb.index()], &cur.contacts[limb.index()]) {
+            let nearest = Limb::ALL
+                .iter()
+                .filter_map(|&l| prev.contacts[l.index()].as_ref().map(|p| (l, p)))
+                .min_by(|a, b| {
+                    let da = (a.1.position - c.position).xy().norm();
+                    let db = (b.1.position - c.position).xy().norm();
+                    da.total_cmp(&db)
+                });
+            if let Some((from, p)) = nearest {
+                let d = (p.position - c.position).xy().norm();
+                let rise = (p.position.z - c.position.z).abs();
+                if d > MAX_STEP_LENGTH || rise > MAX_STEP_RISE {
+                    return fail(
+                        Field::Contact(j, limb, ContactField::Position),
+                        format!(
+                            "{limb} lands at {} in phase {j}, {d:.3} m horizontally and {rise:.3} m \
+                             vertically from the nearest support of phase {} ({from} at {}); a step \
+                             may be at most {MAX_STEP_LENGTH} m long and {MAX_STEP_RISE} m high",
+                            fmt_vec(c.position.as_slice()),
+                            j - 1,
+                            fmt_vec(p.position.as_slice())
+                        ),
+                    );
+                }
+            }
+        }
         if let (Some(p), Some(c)) = (&prev.contacts[limb.index()], &cur.contacts[limb.index()]) {
             if (p.position - c.position).norm() > 1e-9 {
                 return fail(
@@ -357,6 +456,14 @@ pub(super) fn check_polygon(v: &[Vector2<f64>], require_ccw: bool) -> Result<(),
     }
     if require_ccw && area < 0.0 {
         return Err("polygon vertices are clockwise; plans store them counter-clockwise".to_string());
+    }
+    if let Some(i) = v.iter().position(|p| p.norm() > MAX_POLYGON_RADIUS) {
+        return Err(format!(
+            "vertex {i} [{}, {}] is {:.3} m from the contact origin; at most {MAX_POLYGON_RADIUS} m",
+            v[i].x,
+            v[i].y,
+            v[i].norm()
+        ));
     }
     Ok(())
 }
