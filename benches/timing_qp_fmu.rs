@@ -237,7 +237,7 @@ fn fmu(c: &mut Criterion) {
     group.bench_function("walk_60s", |b| {
         b.iter_batched(
             new_slave,
-            |mut s| {
+            |s| {
                 for k in 0..12_000 {
                     assert_eq!(s.set_reals(&ins, &zeros), OK);
                     assert_eq!(s.do_step_at(k as f64 * 0.005, 0.005), OK);

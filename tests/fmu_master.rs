@@ -92,7 +92,7 @@ fn every_fmi2_function_is_exported() {
     let p = unsafe { std::ffi::CStr::from_ptr(fmu.api.fmi2GetTypesPlatform()) };
     assert_eq!(p.to_str().unwrap(), "default");
     assert_eq!(
-        fmu.guid,
+        fmu.md.guid,
         multicontact_com::fmi::model_description::guid_of_built_in(),
         "FMU is stale"
     );
@@ -319,7 +319,7 @@ fn null_pointers_unknown_references_and_bad_nvr_are_errors() {
         // No callbacks, wrong GUID, wrong type, no name: no instance.
         let (n, g) = (
             CString::new("x").unwrap(),
-            CString::new(fmu.guid.as_str()).unwrap(),
+            CString::new(fmu.md.guid.as_str()).unwrap(),
         );
         assert!(api
             .fmi2Instantiate(
@@ -347,7 +347,7 @@ fn null_pointers_unknown_references_and_bad_nvr_are_errors() {
     .err()
     .unwrap();
     assert!(e.1.iter().any(|l| l.message.contains("fmuGUID")), "{:?}", e.1);
-    let e = Slave::try_new(fmu, "me", &fmu.guid, None, fmi2Type_fmi2ModelExchange, false)
+    let e = Slave::try_new(fmu, "me", &fmu.md.guid, None, fmi2Type_fmi2ModelExchange, false)
         .err()
         .unwrap();
     assert!(
@@ -694,7 +694,7 @@ fn a_relative_plan_path_is_found_in_the_resources() {
     let e = Slave::try_new(
         Fmu::get(),
         "nores",
-        &Fmu::get().guid,
+        &Fmu::get().md.guid,
         None,
         fmi2Type_fmi2CoSimulation,
         true,

@@ -85,7 +85,7 @@ fn reframe(bytes: &mut [u8]) {
 
 #[test]
 fn a_state_of_another_fmu_or_format_version_is_refused_with_the_reason() {
-    let mut s = walked_slave("foreign");
+    let s = walked_slave("foreign");
     let mut st = std::ptr::null_mut();
     assert_eq!(s.get_state(&mut st), OK);
     let bytes = s.serialize(st);
@@ -98,7 +98,7 @@ fn a_state_of_another_fmu_or_format_version_is_refused_with_the_reason() {
     let msg = s.take_error().unwrap();
     assert!(msg.contains("format version"), "{msg}");
     // Another GUID (one character changed, same length).
-    let guid = s.fmu.guid.clone();
+    let guid = s.fmu.md.guid.clone();
     let at = bytes
         .windows(guid.len())
         .position(|w| w == guid.as_bytes())

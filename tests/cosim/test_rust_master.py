@@ -1,4 +1,4 @@
-"""The Rust master (examples/rust_master.rs): same numbers as the fmpy loop, from the
+"""The Rust master (examples/rust_master/): same numbers as the fmpy loop, from the
 connection table and from the SSP; clear errors."""
 
 import os

@@ -1,0 +1,248 @@
+//! `modelDescription.xml` of an FMI 2.0 Co-Simulation FMU: GUID, model identifier and the
+//! scalar variables (name → value reference, type, causality, variability, start).
+
+use quick_xml::events::{BytesStart, Event};
+use std::collections::HashMap;
+use std::fmt;
+use std::path::Path;
+
+/// The value type of a variable (an `Enumeration` is an Integer through the C API).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ValueType {
+    /// `fmi2Real`.
+    Real,
+    /// `fmi2Integer` (also `Enumeration`).
+    Integer,
+    /// `fmi2Boolean`.
+    Boolean,
+    /// `fmi2String`.
+    String,
+}
+
+impl ValueType {
+    fn parse(tag: &[u8]) -> Option<ValueType> {
+        match tag {
+            b"Real" => Some(ValueType::Real),
+            b"Integer" | b"Enumeration" => Some(ValueType::Integer),
+            b"Boolean" => Some(ValueType::Boolean),
+            b"String" => Some(ValueType::String),
+            _ => None,
+        }
+    }
+}
+
+/// FMI 2.0 causality (Display: the attribute value).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Causality {
+    /// `parameter`.
+    Parameter,
+    /// `calculatedParameter`.
+    CalculatedParameter,
+    /// `input`.
+    Input,
+    /// `output`.
+    Output,
+    /// `local` (the default).
+    Local,
+    /// `independent`.
+    Independent,
+}
+
+/// FMI 2.0 variability (Display: the attribute value).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Variability {
+    /// `constant`.
+    Constant,
+    /// `fixed`.
+    Fixed,
+    /// `tunable`.
+    Tunable,
+    /// `discrete`.
+    Discrete,
+    /// `continuous` (the default).
+    Continuous,
+}
+
+macro_rules! attribute_enum {
+    ($ty:ident { $($v:ident = $s:literal),* $(,)? }) => {
+        impl $ty {
+            fn parse(s: &str) -> Option<$ty> {
+                match s {
+                    $($s => Some($ty::$v),)*
+                    _ => None,
+                }
+            }
+            /// The attribute value of the standard.
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $($ty::$v => $s,)*
+                }
+            }
+        }
+        impl fmt::Display for $ty {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    };
+}
+
+attribute_enum!(Causality {
+    Parameter = "parameter",
+    CalculatedParameter = "calculatedParameter",
+    Input = "input",
+    Output = "output",
+    Local = "local",
+    Independent = "independent",
+});
+
+attribute_enum!(Variability {
+    Constant = "constant",
+    Fixed = "fixed",
+    Tunable = "tunable",
+    Discrete = "discrete",
+    Continuous = "continuous",
+});
+
+/// One `ScalarVariable`.
+#[derive(Clone, Debug)]
+pub struct Variable {
+    /// Its name.
+    pub name: String,
+    /// Its value reference.
+    pub vr: u32,
+    /// Its type.
+    pub ty: ValueType,
+    /// Its causality.
+    pub causality: Causality,
+    /// Its variability.
+    pub variability: Variability,
+    /// The `start` attribute of its type element, as written.
+    pub start: Option<String>,
+}
+
+/// What a host needs of a modelDescription.xml.
+#[derive(Debug, Default)]
+pub struct ModelDescription {
+    /// `guid`.
+    pub guid: String,
+    /// `modelName`.
+    pub model_name: String,
+    /// `CoSimulation/@modelIdentifier`: the binary is `binaries/linux64/<it>.so`.
+    pub model_identifier: String,
+    /// `generationTool` (empty when absent).
+    pub generation_tool: String,
+    /// The variables in document order.
+    pub variables: Vec<Variable>,
+    by_name: HashMap<String, usize>,
+}
+
+impl ModelDescription {
+    /// Parse the XML; errors name `origin` (the FMU) and the cause.
+    pub fn parse(xml: &str, origin: &Path) -> Result<ModelDescription, String> {
+        let err = |m: String| format!("{}: modelDescription.xml: {m}", origin.display());
+        let mut md = ModelDescription::default();
+        let mut reader = quick_xml::Reader::from_str(xml);
+        // The ScalarVariable being read (its type element follows).
+        let mut current: Option<Variable> = None;
+        loop {
+            let ev = reader.read_event().map_err(|e| err(format!("XML error: {e}")))?;
+            let (e, empty) = match &ev {
+                Event::Start(e) => (e, false),
+                Event::Empty(e) => (e, true),
+                Event::End(e) => {
+                    if e.local_name().as_ref() == b"ScalarVariable" {
+                        current = None;
+                    }
+                    continue;
+                }
+                Event::Eof => break,
+                _ => continue,
+            };
+            let name = e.local_name();
+            match name.as_ref() {
+                b"fmiModelDescription" => {
+                    let a = attributes(e).map_err(err)?;
+                    if a.get("fmiVersion").map(String::as_str) != Some("2.0") {
+                        return Err(err(format!(
+                            "fmiVersion is {:?}, this master runs FMI 2.0 only",
+                            a.get("fmiVersion")
+                        )));
+                    }
+                    md.guid = a.get("guid").cloned().ok_or_else(|| err("no guid".into()))?;
+                    md.model_name = a.get("modelName").cloned().unwrap_or_default();
+                    md.generation_tool = a.get("generationTool").cloned().unwrap_or_default();
+                }
+                b"CoSimulation" => {
+                    let a = attributes(e).map_err(err)?;
+                    md.model_identifier = a
+                        .get("modelIdentifier")
+                        .cloned()
+                        .ok_or_else(|| err("CoSimulation has no modelIdentifier".into()))?;
+                }
+                b"ScalarVariable" => {
+                    let a = attributes(e).map_err(err)?;
+                    let vname = a
+                        .get("name")
+                        .cloned()
+                        .ok_or_else(|| err("a ScalarVariable has no name".into()))?;
+                    let vr = a
+                        .get("valueReference")
+                        .and_then(|v| v.parse().ok())
+                        .ok_or_else(|| err(format!("variable {vname}: bad valueReference")))?;
+                    let c = a.get("causality").map_or("local", String::as_str);
+                    let causality = Causality::parse(c)
+                        .ok_or_else(|| err(format!("variable {vname}: unknown causality {c:?}")))?;
+                    let v = a.get("variability").map_or("continuous", String::as_str);
+                    let variability = Variability::parse(v)
+                        .ok_or_else(|| err(format!("variable {vname}: unknown variability {v:?}")))?;
+                    if !empty {
+                        current = Some(Variable {
+                            name: vname,
+                            vr,
+                            ty: ValueType::Real,
+                            causality,
+                            variability,
+                            start: None,
+                        });
+                    }
+                }
+                tag => {
+                    let ty = ValueType::parse(tag);
+                    if let (Some(ty), Some(v)) = (ty, ty.and_then(|_| current.take())) {
+                        let a = attributes(e).map_err(err)?;
+                        md.by_name.insert(v.name.clone(), md.variables.len());
+                        md.variables.push(Variable {
+                            ty,
+                            start: a.get("start").cloned(),
+                            ..v
+                        });
+                    }
+                }
+            }
+        }
+        if md.model_identifier.is_empty() {
+            return Err(err("no CoSimulation element: not a co-simulation FMU".into()));
+        }
+        Ok(md)
+    }
+
+    /// The variable named `name`.
+    pub fn variable(&self, name: &str) -> Option<&Variable> {
+        self.by_name.get(name).map(|&i| &self.variables[i])
+    }
+}
+
+/// The attributes of an XML element (local names, unescaped values).
+pub fn attributes(e: &BytesStart) -> Result<HashMap<String, String>, String> {
+    let mut out = HashMap::new();
+    for a in e.attributes() {
+        let a = a.map_err(|x| format!("bad XML attribute: {x}"))?;
+        let key = String::from_utf8_lossy(a.key.local_name().as_ref()).into_owned();
+        let value = a
+            .unescape_value()
+            .map_err(|x| format!("bad XML attribute value: {x}"))?;
+        out.insert(key, value.into_owned());
+    }
+    Ok(out)
+}
