@@ -10,49 +10,14 @@ use multicontact_com::generator::limb::LIMB_COUNT;
 use multicontact_com::generator::plan::{Contact, MAX_VERTICES};
 use multicontact_com::generator::wrench::{centroidal_wrench, distribute, Wrench};
 use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-// ---------------------------------------------------------------------------------------------
-// Counting allocator (per thread, so that parallel tests do not disturb each other).
+mod common;
+use common::counting::{allocated, Counting};
+use common::{rng, uniform};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-    static BYTES: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count(bytes: usize) {
-    let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-    let _ = BYTES.try_with(|c| c.set(c.get() + bytes));
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        count(l.size());
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-        count(l.size());
-        unsafe { System.alloc_zeroed(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        count(n);
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
+// Per thread, so that parallel tests do not disturb each other.
 #[global_allocator]
 static A: Counting = Counting;
-
-/// (allocations, bytes) made by this thread so far.
-fn allocated() -> (usize, usize) {
-    (ALLOCS.with(|c| c.get()), BYTES.with(|c| c.get()))
-}
 
 // ---------------------------------------------------------------------------------------------
 // Scenario helpers.
@@ -993,22 +958,6 @@ fn report_qp_timing() {
 // ---------------------------------------------------------------------------------------------
 // Randomised sweep: realisable wrenches are reproduced, every result satisfies eq. 6-9.
 
-/// Small deterministic generator (no external crate): uniform in [0, 1).
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
-
 #[test]
 fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
     let q = quadruped();
@@ -1027,7 +976,7 @@ fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
         [Some(&q[0]), Some(&q[1]), Some(&q[2]), Some(&q[3])],
         [Some(&q[0]), Some(&yawed), Some(&slope_hand), Some(&q[3])],
     ];
-    let mut rng = Lcg(12345);
+    let mut rng = rng(12345);
     let mut d = distributor();
     // Verifier: always solves the QP, so that every split the cheap check accepted is shown
     // realisable by vertex forces (eq. 6-8) independently of the check's reasoning.
@@ -1045,7 +994,7 @@ fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
         let mut sum = 0.0;
         for i in 0..LIMB_COUNT {
             if contacts[i].is_some() {
-                alpha[i] = ratio(rng.range(0.05, 1.0));
+                alpha[i] = ratio(uniform(&mut rng, 0.05, 1.0));
                 sum += alpha[i].x;
             }
         }
@@ -1057,27 +1006,27 @@ fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
             // A random non-negative combination of the pyramid edges (eq. 6-7): realisable.
             let mut w = Wrench::default();
             for c in contacts.iter().flatten() {
-                let scale = rng.range(0.0, 400.0);
+                let scale = uniform(&mut rng, 0.0, 400.0);
                 for j in 0..c.n_vertices {
                     let v = c.vertices[j];
                     let p = c.position + c.rotation * Vector3::new(v.x, v.y, 0.0);
-                    let t = Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 0.0);
-                    let t = t * (MU * rng.next() / (t.x.abs() + t.y.abs()).max(1e-9));
-                    let f = c.rotation * (Vector3::new(t.x, t.y, 1.0) * scale * rng.next());
+                    let t = Vector3::new(uniform(&mut rng, -1.0, 1.0), uniform(&mut rng, -1.0, 1.0), 0.0);
+                    let t = t * (MU * rng.f64() / (t.x.abs() + t.y.abs()).max(1e-9));
+                    let f = c.rotation * (Vector3::new(t.x, t.y, 1.0) * scale * rng.f64());
                     w.force += f;
                     w.moment += p.cross(&f);
                 }
             }
             w
         } else {
-            let f = Vector3::new(rng.range(-0.9, 0.9), rng.range(-0.9, 0.9), 1.0)
+            let f = Vector3::new(uniform(&mut rng, -0.9, 0.9), uniform(&mut rng, -0.9, 0.9), 1.0)
                 * MASS
                 * G
-                * rng.range(0.5, 1.5);
-            let zmp = Vector3::new(rng.range(-0.4, 0.9), rng.range(-0.4, 0.4), 0.0);
+                * uniform(&mut rng, 0.5, 1.5);
+            let zmp = Vector3::new(uniform(&mut rng, -0.4, 0.9), uniform(&mut rng, -0.4, 0.4), 0.0);
             Wrench {
                 force: f,
-                moment: zmp.cross(&f) + Vector3::new(0.0, 0.0, rng.range(-5.0, 5.0)),
+                moment: zmp.cross(&f) + Vector3::new(0.0, 0.0, uniform(&mut rng, -5.0, 5.0)),
             }
         };
         let r = d.solve(&contacts, &desired, &alpha);

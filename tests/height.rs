@@ -1,6 +1,8 @@
 //! CoM height waypoint interpolation (cubic, zero slope at the waypoints; the z_G, z̈_G of
 //! eq. 16 / 18).
 
+mod common;
+
 use multicontact_com::generator::height::{cubic_step, height_at, height_at_hint, height_in_phase};
 use multicontact_com::generator::plan::Plan;
 use multicontact_com::generator::timeline::Timeline;
@@ -149,12 +151,9 @@ fn hints_and_phases_agree() {
     let plan = Plan::default_plan();
     let tl = Timeline::nominal(&plan);
     let mut hint = 0;
-    let mut x: u64 = 99;
+    let mut rng = common::rng(99);
     for _ in 0..3000 {
-        x = x
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        let t = (x >> 11) as f64 / (1u64 << 53) as f64 * 34.0 - 2.0;
+        let t = common::uniform(&mut rng, -2.0, 32.0);
         let a = height_at(&plan, &tl, t);
         let b = height_at_hint(&plan, &tl, t, &mut hint);
         let c = height_in_phase(&plan, &tl, tl.phase_at(t, 0), t);

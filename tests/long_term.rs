@@ -1,6 +1,8 @@
 //! Long-term trajectory (eq. 17-22): accuracy of the stable two-sweep formulation against
 //! an independent oracle, the §III-D preview-time table (eq. 28) and Fig. 6.
 
+mod common;
+
 use multicontact_com::generator::long_term::{LongTerm, NodeDynamics};
 use multicontact_com::generator::short_term::{Reference, ShortTermAxis};
 
@@ -45,30 +47,18 @@ fn oracle(u: &[f64], omega: &[f64], dt: f64, at: usize) -> (f64, f64) {
     (x[i], v)
 }
 
-/// Seeded LCG in [0, 1).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// A walking-like ZMP profile (steps of ±0.1 m in y, 0.25 m forward in x) with heights
 /// varying smoothly between `h0` and `h1`.
 fn profile(f: usize, dt: f64, h0: f64, h1: f64, seed: u64) -> Vec<NodeDynamics> {
-    let mut rng = Lcg(seed);
+    let mut rng = common::rng(seed);
     let n = 2 * f + 1;
     let mut out = Vec::with_capacity(n);
-    let step = 0.6 + 0.6 * rng.next();
-    let phase = rng.next();
+    let step = 0.6 + 0.6 * rng.f64();
+    let phase = rng.f64();
     for k in 0..n {
         let t = k as f64 * dt;
         let s = ((t / step) + phase).floor();
-        let ux = 0.25 * s + 0.02 * (rng.next() - 0.5);
+        let ux = 0.25 * s + 0.02 * (rng.f64() - 0.5);
         let uy = if s as i64 % 2 == 0 { 0.1 } else { -0.1 };
         let hx = h0 + (h1 - h0) * (0.5 - 0.5 * (t * 1.3).cos());
         let hy = hx + 0.01 * (t * 2.1).sin();

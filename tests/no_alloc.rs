@@ -6,38 +6,9 @@ use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::Plan;
 use multicontact_com::generator::{Generator, StepInput};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-struct Counting;
-
-std::thread_local! {
-    // Per thread: the test harness's own threads allocate while a test runs.
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    // `try_with`: no counting during thread teardown.
-    let _ = ALLOCS.try_with(|a| a.set(a.get() + 1));
-}
-
-fn allocs() -> usize {
-    ALLOCS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(p, l, n) }
-    }
-}
+mod common;
+use common::counting::{allocations as allocs, Counting};
 
 #[global_allocator]
 static A: Counting = Counting;

@@ -1,6 +1,8 @@
 //! Plan parsing and validation: the bundled default plan (paper §IV-B) and every rejection
 //! rule, with the phase, field path and TOML line of the error.
 
+mod common;
+
 use multicontact_com::generator::limb::{Limb, LIMB_COUNT};
 use multicontact_com::generator::plan::{
     Contact, Plan, PlanError, DEFAULT_HAND_VERTICES, DEFAULT_PLAN_TOML, MAX_VERTICES, PLAN_LEVEL,
@@ -874,31 +876,16 @@ fn code_built_plans_are_validated() {
 // ------------------------------------------------------------------------------------
 // Fuzz-ish robustness
 
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> u64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        self.0 >> 33
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
-
 #[test]
 fn mutated_default_plan_never_panics() {
     let base: Vec<&str> = DEFAULT_PLAN_TOML.lines().collect();
-    let mut rng = Lcg(0x5eed_1234);
+    let mut rng = common::rng(0x5eed_1234);
     let (mut ok, mut parse, mut invalid) = (0, 0, 0);
     for case in 0..200 {
         let mut lines: Vec<String> = base.iter().map(|s| s.to_string()).collect();
-        for _ in 0..1 + rng.below(3) {
-            let i = rng.below(lines.len());
-            match rng.below(4) {
+        for _ in 0..1 + rng.usize(..3) {
+            let i = rng.usize(..lines.len());
+            match rng.usize(..4) {
                 0 => {
                     lines.remove(i);
                 }
@@ -907,14 +894,14 @@ fn mutated_default_plan_never_panics() {
                     lines.insert(i, l);
                 }
                 2 => {
-                    let k = rng.below(lines.len());
+                    let k = rng.usize(..lines.len());
                     lines.swap(i, k);
                 }
                 _ => {
                     // Flip one digit.
                     let l = &lines[i];
                     if let Some(p) = l.find(|c: char| c.is_ascii_digit()) {
-                        let d = (rng.below(10) as u8 + b'0') as char;
+                        let d = (rng.usize(..10) as u8 + b'0') as char;
                         let mut s = l.clone();
                         s.replace_range(p..p + 1, &d.to_string());
                         lines[i] = s;

@@ -1,6 +1,8 @@
 //! Force distribution ratio interpolation (eq. 12-13, §IV-A cubic transitions) and the
 //! timeline, on the default plan sampled every 1 ms.
 
+mod common;
+
 use multicontact_com::generator::height::cubic_step;
 use multicontact_com::generator::limb::{Limb, LIMB_COUNT};
 use multicontact_com::generator::plan::Plan;
@@ -302,14 +304,11 @@ fn timeline_phase_at_and_set_end() {
     assert_eq!(tl.len(), n);
     assert_eq!(tl.start(0), 0.0);
     assert!((tl.plan_end() - 28.85).abs() < 1e-9);
-    // phase_at from arbitrary hints (LCG) agrees with the definition.
-    let mut x: u64 = 12345;
+    // phase_at from arbitrary hints agrees with the definition.
+    let mut rng = common::rng(12345);
     for _ in 0..5000 {
-        x = x
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        let t = (x >> 11) as f64 / (1u64 << 53) as f64 * 32.0 - 2.0;
-        let hint = (x >> 3) as usize % (n + 5);
+        let t = common::uniform(&mut rng, -2.0, 30.0);
+        let hint = rng.usize(..n + 5);
         let j = tl.phase_at(t, hint);
         assert!(j < n);
         if t < 0.0 {

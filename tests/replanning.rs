@@ -144,14 +144,17 @@ fn new_plan_swapped_in_mid_walk() {
                 o.limbs[0].in_contact && o.limbs[1].in_contact,
                 "swap must happen in double support"
             );
-            let toml = format!(
-                "initial_com_height = 0.75\n\
-                 [[phase]]\nduration = 0.4\n[phase.contacts.left_foot]\nposition = [{lx}, {ly}, 0]\nratio = 0.5\n[phase.contacts.right_foot]\nposition = [{rx}, {ry}, 0]\nratio = 0.5\n\
-                 [[phase]]\nduration = 0.8\n[phase.contacts.left_foot]\nposition = [{lx}, {ly}, 0]\nratio = 1\n\
-                 [[phase]]\nduration = 3.0\ncom_height = 0.75\n[phase.contacts.left_foot]\nposition = [{lx}, {ly}, 0]\nratio = 0.5\n[phase.contacts.right_foot]\nposition = [{rx2}, {ry}, 0]\nratio = 0.5\n",
-                lx = l.x, ly = l.y, rx = r.x, ry = r.y, rx2 = l.x
-            );
-            let p = Plan::from_toml_str(&toml).unwrap();
+            let p = PlanText::new(0.75)
+                .phase(0.4)
+                .contact("left_foot", [l.x, l.y, 0.0], 0.5)
+                .contact("right_foot", [r.x, r.y, 0.0], 0.5)
+                .phase(0.8)
+                .contact("left_foot", [l.x, l.y, 0.0], 1.0)
+                .phase(3.0)
+                .field("com_height", 0.75)
+                .contact("left_foot", [l.x, l.y, 0.0], 0.5)
+                .contact("right_foot", [l.x, r.y, 0.0], 0.5)
+                .plan();
             goal = 0.5 * (l.xy() + nalgebra::Vector2::new(l.x, r.y));
             gen.replan(p).unwrap();
             swapped = true;

@@ -311,34 +311,29 @@ fn window_stays_equal_to_the_plan_through_stretched_ramps_height_offsets_and_a_r
 /// at the end of every double support) and the double-support ratios differ per axis, so
 /// Σ α p_z differs between x and y.
 fn stairs_plan() -> Plan {
-    let mut s = String::from("initial_com_height = 0.8\n");
-    let foot = |name: &str, x: f64, y: f64, z: f64, r: &str| {
-        format!("[phase.contacts.{name}]\nposition = [{x}, {y}, {z}]\nratio = {r}\n")
-    };
-    s += "[[phase]]\nduration = 1.0\n";
-    s += &foot("left_foot", 0.0, 0.1, 0.0, "0.5");
-    s += &foot("right_foot", 0.0, -0.1, 0.0, "0.5");
+    let mut p = PlanText::new(0.8);
+    p.phase(1.0)
+        .contact("left_foot", [0.0, 0.1, 0.0], 0.5)
+        .contact("right_foot", [0.0, -0.1, 0.0], 0.5);
     let (mut l, mut r) = ((0.0, 0.0), (0.0, 0.0));
     for k in 0..6 {
-        s += "[[phase]]\nduration = 0.8\n";
+        p.phase(0.8);
         if k % 2 == 0 {
-            s += &foot("left_foot", l.0, 0.1, l.1, "1.0");
+            p.contact("left_foot", [l.0, 0.1, l.1], 1.0);
             r = (l.0 + 0.25, 0.1 * (k + 1) as f64);
         } else {
-            s += &foot("right_foot", r.0, -0.1, r.1, "1.0");
+            p.contact("right_foot", [r.0, -0.1, r.1], 1.0);
             l = (r.0 + 0.25, 0.1 * (k + 1) as f64);
         }
-        s += &format!(
-            "[[phase]]\nduration = 0.4\ncom_height = {}\n",
-            0.8 + 0.1 * (k + 1) as f64
-        );
-        s += &foot("left_foot", l.0, 0.1, l.1, "[0.3, 0.6, 0.5]");
-        s += &foot("right_foot", r.0, -0.1, r.1, "[0.7, 0.4, 0.5]");
+        p.phase(0.4)
+            .field("com_height", 0.8 + 0.1 * (k + 1) as f64)
+            .contact("left_foot", [l.0, 0.1, l.1], "[0.3, 0.6, 0.5]")
+            .contact("right_foot", [r.0, -0.1, r.1], "[0.7, 0.4, 0.5]");
     }
-    s += "[[phase]]\nduration = 2.0\n";
-    s += &foot("left_foot", l.0, 0.1, l.1, "0.5");
-    s += &foot("right_foot", r.0, -0.1, r.1, "0.5");
-    Plan::from_toml_str(&s).unwrap()
+    p.phase(2.0)
+        .contact("left_foot", [l.0, 0.1, l.1], 0.5)
+        .contact("right_foot", [r.0, -0.1, r.1], 0.5);
+    p.plan()
 }
 
 #[test]

@@ -1,43 +1,83 @@
-//! Shared helpers of the closed-loop tests: plan builders and contact signals.
+//! Shared helpers of the tests: plan builders, contact signals, the seeded random numbers
+//! and the counting allocator ([`counting`]).
 #![allow(dead_code)]
+
+pub mod counting;
 
 use multicontact_com::generator::limb::{Limb, LIMB_COUNT};
 use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::Plan;
 use multicontact_com::generator::{Generator, Output, StepInput};
 
+/// A plan's TOML text (README "Plan file format"), written phase by phase.
+pub struct PlanText(String);
+
+impl PlanText {
+    /// A plan starting at CoM height `initial_com_height` [m].
+    pub fn new(initial_com_height: f64) -> PlanText {
+        PlanText(format!("initial_com_height = {initial_com_height}\n"))
+    }
+
+    /// Start the next `[[phase]]`, of nominal `duration` [s].
+    pub fn phase(&mut self, duration: f64) -> &mut PlanText {
+        self.0 += &format!("[[phase]]\nduration = {duration}\n");
+        self
+    }
+
+    /// A field of the current phase (`min`, `max`, `com_height`).
+    pub fn field(&mut self, key: &str, value: f64) -> &mut PlanText {
+        self.0 += &format!("{key} = {value}\n");
+        self
+    }
+
+    /// A contact of the current phase: `limb` (plan name) at `p` (world) with force
+    /// distribution ratio `ratio` (a number or `[ax, ay, az]`).
+    pub fn contact(&mut self, limb: &str, p: [f64; 3], ratio: impl std::fmt::Display) -> &mut PlanText {
+        self.0 += &format!(
+            "[phase.contacts.{limb}]\nposition = [{}, {}, {}]\nratio = {ratio}\n",
+            p[0], p[1], p[2]
+        );
+        self
+    }
+
+    /// The text.
+    pub fn text(&self) -> &str {
+        &self.0
+    }
+
+    /// The parsed plan (panics when it is invalid).
+    pub fn plan(&self) -> Plan {
+        Plan::from_toml_str(&self.0).unwrap_or_else(|e| panic!("{e}\n{}", self.0))
+    }
+}
+
 /// Biped walk: 1 s standing, `steps` steps of `len` m with single support `ss` s and double
 /// support `ds` s, then 3 s standing with the feet side by side.
 pub fn biped_toml(ss: f64, ds: f64, steps: usize, len: f64) -> String {
-    let mut s = String::from("initial_com_height = 0.8\n");
-    let foot = |name: &str, x: f64, y: f64, r: f64| {
-        format!("[phase.contacts.{name}]\nposition = [{x}, {y}, 0.0]\nratio = {r}\n")
-    };
-    s += "[[phase]]\nduration = 1.0\n";
-    s += &foot("left_foot", 0.0, 0.1, 0.5);
-    s += &foot("right_foot", 0.0, -0.1, 0.5);
+    let mut p = PlanText::new(0.8);
+    p.phase(1.0)
+        .contact("left_foot", [0.0, 0.1, 0.0], 0.5)
+        .contact("right_foot", [0.0, -0.1, 0.0], 0.5);
     let (mut xl, mut xr) = (0.0, 0.0);
     for k in 0..=steps {
         let last = k == steps;
         let right_swings = k % 2 == 0;
-        s += &format!("[[phase]]\nduration = {ss}\n");
+        p.phase(ss);
         if right_swings {
-            s += &foot("left_foot", xl, 0.1, 1.0);
+            p.contact("left_foot", [xl, 0.1, 0.0], 1.0);
             xr = if last { xl } else { xl + len };
         } else {
-            s += &foot("right_foot", xr, -0.1, 1.0);
+            p.contact("right_foot", [xr, -0.1, 0.0], 1.0);
             xl = if last { xr } else { xr + len };
         }
         let d = if last { 3.0 } else { ds };
-        s += &format!(
-            "[[phase]]\nduration = {d}\nmin = {}\nmax = {}\n",
-            (d - 0.2f64).max(0.05),
-            d + 0.2
-        );
-        s += &foot("left_foot", xl, 0.1, 0.5);
-        s += &foot("right_foot", xr, -0.1, 0.5);
+        p.phase(d)
+            .field("min", (d - 0.2f64).max(0.05))
+            .field("max", d + 0.2)
+            .contact("left_foot", [xl, 0.1, 0.0], 0.5)
+            .contact("right_foot", [xr, -0.1, 0.0], 0.5);
     }
-    s
+    p.0
 }
 
 /// The scripted contact signal of [`Scripted`] for the generator's current cycle.
@@ -115,4 +155,14 @@ pub fn all_finite(out: &[Output]) -> bool {
             .all(|v| v.is_finite())
             && (0..LIMB_COUNT).all(|i| o.limbs[i].position.iter().all(|v| v.is_finite()))
     })
+}
+
+/// The seeded random numbers of the randomised tests (fastrand's wyrand).
+pub fn rng(seed: u64) -> fastrand::Rng {
+    fastrand::Rng::with_seed(seed)
+}
+
+/// Uniform in [a, b).
+pub fn uniform(rng: &mut fastrand::Rng, a: f64, b: f64) -> f64 {
+    a + (b - a) * rng.f64()
 }
