@@ -8,12 +8,14 @@ import pytest
 from fmpy.validation import validate_fmu
 from mcc_cosim.model import Fmu, FmuError, Instance
 
-LIMBS = ("leftFoot", "rightFoot", "leftHand", "rightHand")
+REF_CONTACT = ".ref.inContact"
 
 
 class Plant:
     def __init__(self, path, **params):
         self.fmu = Fmu(path)
+        # the limbs as the plant's modelDescription names them (`<limb>.ref.inContact`)
+        self.limbs = [n[:-len(REF_CONTACT)] for n in self.fmu.vars if n.endswith(REF_CONTACT)]
         self.i = Instance(self.fmu, "plant")
         self.i.setup(0.0)
         for k, v in params.items():
@@ -61,7 +63,8 @@ def plant(plant_fmu):
 
 
 def park_all(p, z=1.0):
-    for k, limb in enumerate(LIMBS):
+    assert len(p.limbs) == 4
+    for k, limb in enumerate(p.limbs):
         p.ref(limb, pos=(5.0 + k, 5.0, z), force=(0, 0, 0), moment=(0, 0, 0), vz=0.0, standing=False)
 
 

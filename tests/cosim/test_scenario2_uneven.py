@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 from mcc_cosim import analysis
+from mcc_cosim import plan as plan_mod
 from mcc_cosim.model import Fmu
 
 
@@ -59,7 +60,7 @@ def test_final_com_reaches_the_goal(run):
     feet = [c.position for c in last.contacts.values()]
     goal_xy = np.mean([p[:2] for p in feet], axis=0)
     # the generator corrects the CoM height by the landing heights (ratio 0.5 / 0.5)
-    ground = np.mean([res.plant(f"{g}.position.z")[-1] for g in ("leftFoot", "rightFoot")])
+    ground = np.mean([res.plant(f"{plan_mod.FMI[limb]}.position.z")[-1] for limb in last.contacts])
     height = [p.com_height for p in plan.phases if p.com_height is not None][-1]
     goal = np.array([goal_xy[0], goal_xy[1], height + ground])
     com = np.array([res.plant(f"com.{a}")[-1] for a in "xyz"])

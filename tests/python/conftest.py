@@ -1,44 +1,23 @@
 """Fixtures for the fmpy tests of MultiContactCoM.fmu.
 
 The FMU is taken from $MULTICONTACT_FMU when set; otherwise it is built once per session
-with `cargo run --release -p fmu-build` (which prints the path of the .fmu).
+with `cargo run --release -p fmu-build` (which prints the path of the .fmu). Instances come
+from the co-simulation's fmpy layer (examples/cosim/mcc_cosim/model.py: callbacks, logger,
+instantiation); the tests drive their raw `FMU2Slave`, whose calls raise fmpy's
+`FMICallException`.
 """
 
 import os
 import pathlib
 import subprocess
-from ctypes import byref
+import sys
 
 import pytest
-from fmpy import calloc, extract, free, read_model_description
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
-from fmpy.logging import addLoggerProxy
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "examples" / "cosim"))
 
-# fmpy's native logger proxy (it formats the "%s" message) keeps ONE Python logger per
-# process, so all instances share one callback and one message list; entries carry the
-# instance name.
-MESSAGES = []
-
-
-def _log(env, instance_name, status, category, message):
-    MESSAGES.append(
-        (instance_name.decode(), status, category.decode(), message.decode("utf-8", "replace"))
-    )
-
-
-CALLBACKS = fmi2CallbackFunctions()
-CALLBACKS.logger = fmi2CallbackLoggerTYPE(_log)
-CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-addLoggerProxy(byref(CALLBACKS))
+from mcc_cosim import model  # noqa: E402
 
 
 def build_fmu():
@@ -60,31 +39,32 @@ class Harness:
 
     def __init__(self, fmu_path):
         self.path = fmu_path
-        self.md = read_model_description(fmu_path)
-        self.dir = extract(fmu_path)
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
-        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.fmu = model.Fmu(fmu_path)
+        self.md = self.fmu.md
+        self.dir = self.fmu.dir
+        self.vars = self.fmu.vars
+        self.vr = {name: v.valueReference for name, v in self.vars.items()}
         self.dt = float(self.md.defaultExperiment.stepSize)
         self.stop = float(self.md.defaultExperiment.stopTime)
+        # Ideal plant: every measured-wrench input `<limb>.measured.<x>` gets the FMU's
+        # reference output `<limb>.<x>` (the limbs as the modelDescription names them).
+        self.wrench = [
+            (name, name.replace(".measured.", ".", 1))
+            for name, v in self.vars.items()
+            if v.causality == "input" and ".measured." in name
+        ]
         self._count = 0
 
     def slave(self, name=None, logging_on=False):
         self._count += 1
         name = name or f"py{self._count}"
-        s = FMU2Slave(
-            guid=self.md.guid,
-            unzipDirectory=self.dir,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName=name,
-        )
-        s.instantiate(callbacks=CALLBACKS, loggingOn=logging_on)
-        return s
+        return model.Instance(self.fmu, name, logging_on=logging_on).slave
 
     def messages(self, slave):
-        return [m for m in MESSAGES if m[0] == slave.instanceName]
+        return [m for m in model.MESSAGES if m[0] == slave.instanceName]
 
     def clear(self):
-        MESSAGES.clear()
+        model.MESSAGES.clear()
 
     def outputs(self, kind):
         return [
@@ -103,16 +83,13 @@ class Harness:
 
     def feed_back(self, s):
         """Ideal plant: measured wrench = the FMU's last reference wrench."""
-        names = [
-            (f"{limb}.measured.{part}.{ax}", f"{limb}.{part}.{ax}")
-            for limb in ("leftFoot", "rightFoot", "leftHand", "rightHand")
-            for part in ("force", "moment")
-            for ax in "xyz"
-        ]
-        values = s.getReal([self.vr[o] for _, o in names])
-        s.setReal([self.vr[i] for i, _ in names], values)
+        values = s.getReal([self.vr[o] for _, o in self.wrench])
+        s.setReal([self.vr[i] for i, _ in self.wrench], values)
 
 
 @pytest.fixture(scope="session")
 def fmu():
-    return Harness(build_fmu())
+    h = Harness(build_fmu())
+    # 4 limbs x (force, moment) x 3 axes, each input paired with an output
+    assert len(h.wrench) == 24 and all(h.vars[o].causality == "output" for _, o in h.wrench)
+    return h

@@ -6,15 +6,21 @@ from dataclasses import dataclass, field
 
 from .paths import DEFAULT_PLAN
 
-LIMBS = ("left_foot", "right_foot", "left_hand", "right_hand")
-FMI = {"left_foot": "leftFoot", "right_foot": "rightFoot", "left_hand": "leftHand", "right_hand": "rightHand"}
-# Built-in polygons of the generator (README): a 0.24 x 0.14 sole, the finger triangle.
-BUILTIN_VERTICES = {
-    "left_foot": [[0.12, 0.07], [-0.12, 0.07], [-0.12, -0.07], [0.12, -0.07]],
-    "right_foot": [[0.12, 0.07], [-0.12, 0.07], [-0.12, -0.07], [0.12, -0.07]],
-    "left_hand": [[0.05, 0.0], [-0.03, 0.04], [-0.03, -0.04]],
-    "right_hand": [[0.05, 0.0], [-0.03, 0.04], [-0.03, -0.04]],
-}
+
+
+def _fmi_name(limb):
+    """The FMU's name of a limb: its plan name in camelCase (`left_foot` -> `leftFoot`)."""
+    first, *rest = limb.split("_")
+    return first + "".join(w.capitalize() for w in rest)
+
+
+# The limbs (plan names, in order) and their built-in polygons (the 0.24 x 0.14 sole and
+# the finger triangle), as the bundled default plan states them in its [limbs] tables
+# ("these equal the built-in defaults").
+with open(DEFAULT_PLAN, "rb") as _f:
+    BUILTIN_VERTICES = {limb: t["vertices"] for limb, t in tomllib.load(_f)["limbs"].items()}
+LIMBS = tuple(BUILTIN_VERTICES)
+FMI = {limb: _fmi_name(limb) for limb in LIMBS}
 
 
 @dataclass
