@@ -223,11 +223,7 @@ fn fmu(c: &mut Criterion) {
     });
     // A 60 s walk (the 28.85 s default plan, then standing) at 5 ms communication steps,
     // setting the 24 wrench inputs and reading 6 outputs every step as a master would.
-    let ins: Vec<u32> = ["leftFoot", "rightFoot", "leftHand", "rightHand"]
-        .iter()
-        .flat_map(|l| ["force", "moment"].map(move |p| (l, p)))
-        .flat_map(|(l, p)| ["x", "y", "z"].map(move |a| vr(&format!("{l}.measured.{p}.{a}"))))
-        .collect();
+    let ins = fmu_support::wrench_vrs().0;
     let outs: Vec<u32> = ["com.x", "com.y", "com.z", "zmp.x", "zmp.y", "feasibleZmp.x"]
         .iter()
         .map(|n| vr(n))

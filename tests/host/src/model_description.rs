@@ -31,40 +31,14 @@ impl ValueType {
     }
 }
 
-/// FMI 2.0 causality (Display: the attribute value).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Causality {
-    /// `parameter`.
-    Parameter,
-    /// `calculatedParameter`.
-    CalculatedParameter,
-    /// `input`.
-    Input,
-    /// `output`.
-    Output,
-    /// `local` (the default).
-    Local,
-    /// `independent`.
-    Independent,
-}
-
-/// FMI 2.0 variability (Display: the attribute value).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Variability {
-    /// `constant`.
-    Constant,
-    /// `fixed`.
-    Fixed,
-    /// `tunable`.
-    Tunable,
-    /// `discrete`.
-    Discrete,
-    /// `continuous` (the default).
-    Continuous,
-}
-
+/// An enumerated attribute of the standard: the enum, `parse` and Display (the value).
 macro_rules! attribute_enum {
-    ($ty:ident { $($v:ident = $s:literal),* $(,)? }) => {
+    ($(#[$doc:meta])* $ty:ident { $($(#[$vdoc:meta])* $v:ident = $s:literal),* $(,)? }) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum $ty {
+            $($(#[$vdoc])* $v,)*
+        }
         impl $ty {
             fn parse(s: &str) -> Option<$ty> {
                 match s {
@@ -87,22 +61,28 @@ macro_rules! attribute_enum {
     };
 }
 
-attribute_enum!(Causality {
-    Parameter = "parameter",
-    CalculatedParameter = "calculatedParameter",
-    Input = "input",
-    Output = "output",
-    Local = "local",
-    Independent = "independent",
-});
+attribute_enum!(
+    /// FMI 2.0 causality (default `local`).
+    Causality {
+        Parameter = "parameter",
+        CalculatedParameter = "calculatedParameter",
+        Input = "input",
+        Output = "output",
+        Local = "local",
+        Independent = "independent",
+    }
+);
 
-attribute_enum!(Variability {
-    Constant = "constant",
-    Fixed = "fixed",
-    Tunable = "tunable",
-    Discrete = "discrete",
-    Continuous = "continuous",
-});
+attribute_enum!(
+    /// FMI 2.0 variability (default `continuous`).
+    Variability {
+        Constant = "constant",
+        Fixed = "fixed",
+        Tunable = "tunable",
+        Discrete = "discrete",
+        Continuous = "continuous",
+    }
+);
 
 /// One `ScalarVariable`.
 #[derive(Clone, Debug)]
