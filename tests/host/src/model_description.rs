@@ -226,3 +226,81 @@ pub fn attributes(e: &BytesStart) -> Result<HashMap<String, String>, String> {
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g-1}" generationTool="pythonfmu 0.7">
+  <CoSimulation modelIdentifier="Mid"/>
+  <TypeDefinitions><SimpleType name="E"><Enumeration><Item name="a" value="1"/></Enumeration></SimpleType></TypeDefinitions>
+  <ModelVariables>
+    <ScalarVariable name="x" valueReference="7" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="k" valueReference="8" causality="parameter" variability="tunable"><Integer start="3"/></ScalarVariable>
+    <ScalarVariable name="e" valueReference="9" causality="input"><Enumeration declaredType="E" start="1"/></ScalarVariable>
+    <ScalarVariable name="s" valueReference="10" causality="parameter" variability="fixed"><String start="a&amp;b"/></ScalarVariable>
+    <ScalarVariable name="b" valueReference="11"><Boolean/></ScalarVariable>
+  </ModelVariables>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn variables_with_their_attributes() {
+        let md = ModelDescription::parse(XML, Path::new("m.fmu")).unwrap();
+        assert_eq!((md.guid.as_str(), md.model_identifier.as_str()), ("{g-1}", "Mid"));
+        assert_eq!(
+            (md.model_name.as_str(), md.generation_tool.as_str()),
+            ("M", "pythonfmu 0.7")
+        );
+        let names: Vec<_> = md.variables.iter().map(|v| v.name.as_str()).collect();
+        assert_eq!(names, ["x", "k", "e", "s", "b"]);
+        let x = md.variable("x").unwrap();
+        assert_eq!(
+            (x.vr, x.ty, x.causality, x.variability),
+            (7, ValueType::Real, Causality::Output, Variability::Continuous)
+        );
+        assert_eq!(x.start, None);
+        let k = md.variable("k").unwrap();
+        assert_eq!(
+            (k.ty, k.variability, k.start.as_deref()),
+            (ValueType::Integer, Variability::Tunable, Some("3"))
+        );
+        assert_eq!(
+            md.variable("e").unwrap().ty,
+            ValueType::Integer,
+            "an Enumeration is an Integer"
+        );
+        assert_eq!(
+            md.variable("s").unwrap().start.as_deref(),
+            Some("a&b"),
+            "unescaped"
+        );
+        let b = md.variable("b").unwrap();
+        assert_eq!((b.ty, b.causality), (ValueType::Boolean, Causality::Local));
+        assert!(md.variable("nothing").is_none());
+        assert_eq!(Causality::CalculatedParameter.to_string(), "calculatedParameter");
+    }
+
+    #[test]
+    fn errors_name_the_fmu_and_the_cause() {
+        let err = |xml: &str| ModelDescription::parse(xml, Path::new("m.fmu")).unwrap_err();
+        let e = err(&XML.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="3.0""#));
+        assert!(
+            e.starts_with("m.fmu: modelDescription.xml: fmiVersion is Some(\"3.0\")"),
+            "{e}"
+        );
+        let e = err(&XML.replace(r#"<CoSimulation modelIdentifier="Mid"/>"#, ""));
+        assert!(
+            e.ends_with("no CoSimulation element: not a co-simulation FMU"),
+            "{e}"
+        );
+        let e = err(&XML.replace(r#"valueReference="8""#, r#"valueReference="-8""#));
+        assert!(e.ends_with("variable k: bad valueReference"), "{e}");
+        let e = err(&XML.replace(r#"causality="input""#, r#"causality="inout""#));
+        assert!(e.ends_with(r#"variable e: unknown causality "inout""#), "{e}");
+        let e = err(&XML.replace(r#" guid="{g-1}""#, ""));
+        assert!(e.ends_with("no guid"), "{e}");
+        let e = err(&XML.replace("</ModelVariables>", "</ModelVariable>"));
+        assert!(e.contains("XML error"), "{e}");
+    }
+}
