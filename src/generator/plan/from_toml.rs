@@ -4,7 +4,7 @@
 use super::super::limb::{Limb, LIMB_COUNT};
 use super::model::{
     default_vertices, Contact, Phase, Plan, DEFAULT_MARGIN, DEFAULT_STEP_HEIGHT, MAX_DEFAULT_MARGIN,
-    MAX_VERTICES,
+    MAX_PHASE_DURATION, MAX_VERTICES,
 };
 use super::validate::{all_finite, check_polygon, fmt_vec, ContactField, Field, PlanError};
 use nalgebra::{Vector2, Vector3};
@@ -317,7 +317,7 @@ fn convert(index: &LineIndex, raw: RawPlan) -> Result<(Plan, Lines), PlanError> 
             }
             None => {
                 pl.max = pl.duration;
-                duration + margin
+                (duration + margin).min(MAX_PHASE_DURATION.max(duration))
             }
         };
         let com_height = rp.com_height.as_ref().map(|z| {
