@@ -1,9 +1,9 @@
 //! Every function of the FMI 2.0 `fmi2Functions.h`, exported with its exact C name and the
 //! `fmi-sys` types (checked at compile time against the `fmi2*TYPE` typedefs at the end).
 //!
-//! Each body is one `fmi_boundary!` (panic boundary + null-checked instance deref) around
-//! one call into [`Instance`]; the helpers here only turn raw pointers into checked Rust
-//! arguments ([`Arg`]). Model-Exchange-only functions are exported and return `fmi2Error`
+//! Each body is one `fmi_boundary!` ([`super::boundary::guarded`]: null-checked instance,
+//! call-sequence check, panic boundary) around one call into [`Instance`]; the helpers here
+//! only turn raw pointers into checked Rust arguments ([`Arg`]). Model-Exchange-only functions are exported and return `fmi2Error`
 //! with a log message.
 
 #![allow(non_snake_case)]
@@ -11,34 +11,15 @@
 // is the FMI standard's (valid pointers, arrays of `nvr` elements).
 #![allow(clippy::missing_safety_doc)]
 
-use super::instance::{Arg, ArgError, CallGuard, FmuState, Instance, InstantiateArgs, StatusOut, MAX_NVR};
-use super::logger::Status;
+use super::args::{Arg, ArgError, InstantiateArgs, StatusOut};
+use super::boundary::{install_quiet_panic_hook, CallGuard};
+use super::constants::MAX_NVR;
+use super::instance::Instance;
+use super::model::FmuState;
 use super::state::Call;
 use fmi_sys::fmi2::*;
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
-
-/// Run `f` on the instance behind `c` inside a panic boundary (see `fmi_boundary!`).
-///
-/// # Safety
-/// `c` must be NULL or a pointer returned by `fmi2Instantiate` and not yet freed.
-pub unsafe fn guarded(c: fmi2Component, call: Call, f: impl FnOnce(&mut Instance) -> Status) -> Status {
-    let _guard = CallGuard::new();
-    // SAFETY: per the contract, `c` is NULL or a live `Instance` created by `fmi2Instantiate`.
-    let Some(inst) = (unsafe { (c as *mut Instance).as_mut() }) else {
-        return Status::Error;
-    };
-    if !inst.is_valid() {
-        return Status::Error;
-    }
-    match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
-        Ok(s) => s,
-        Err(payload) => {
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.on_panic(call, &*payload)));
-            Status::Error
-        }
-    }
-}
 
 /// `n` elements at `p` (`p` may be NULL when `n == 0`).
 unsafe fn slice<'a, T>(p: *const T, n: usize, name: &'static str) -> Arg<&'a [T]> {
@@ -152,7 +133,10 @@ unsafe fn instantiate(
         Instance::new(args)
     }));
     match made {
-        Ok(Some(inst)) => Box::into_raw(inst).cast(),
+        Ok(Some(inst)) => {
+            install_quiet_panic_hook();
+            Box::into_raw(inst).cast()
+        }
         _ => std::ptr::null_mut(),
     }
 }
@@ -706,6 +690,8 @@ const _: () = {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fmi::boundary::guarded;
+    use crate::fmi::logger::Status;
     use crate::fmi::model_description::guid_of_built_in;
     use crate::fmi::state::State;
 

@@ -1,6 +1,12 @@
-//! The safe FMU instance: buffered parameters and inputs (FMI units), the generator, the
-//! call-sequence state and the FMU-state snapshots. Every FMI function of
-//! [`super::functions`] is one call into a method here.
+//! The safe FMU instance: lifecycle, get/set through the variable rows, `fmi2DoStep` and
+//! the FMU-state calls. Every FMI function of `functions` is one call into a
+//! method here, made by the boundary (`boundary::guarded`) only after the
+//! call-sequence check ([`Instance::enter`]) passed.
+//!
+//! The helpers sit below: [`super::variables`] (the rows and their bindings),
+//! [`super::buffers`] (parameter and input buffers), [`super::model`] (what an FMU state
+//! holds), [`super::snapshot`] (serialized states), [`super::plan_source`] (the `plan`
+//! value and the resource directory) and [`super::errors`] (core errors in FMI names).
 //!
 //! # Error policy
 //!
@@ -9,7 +15,9 @@
 //!   point mismatch, non-positive step) returns `fmi2Error`, logs the call, the cause and
 //!   the state, and changes nothing: the call-sequence state and the model stay as they
 //!   were (a master that wants to continue may; the standard's recovery path via
-//!   `fmi2SetFMUstate`/`fmi2Reset` works as well).
+//!   `fmi2SetFMUstate`/`fmi2Reset` works as well). Parameters and inputs are checked by
+//!   the core: the parameters when the generator is built or changed, the inputs by the
+//!   first control cycle of a step (`Generator::step` refuses before it changes anything).
 //! * A failure inside a control cycle after some cycles of the step were done returns
 //!   `fmi2Discard` and enters `StepFailed` (`fmi2LastSuccessfulTime` tells how far it got).
 //! * A caught panic enters `Error` (`Fatal` if it happened in `fmi2Reset`).
@@ -22,457 +30,26 @@
 //! before the communication point. `t` must equal the instance time within
 //! [`TIME_TOLERANCE`]·dt.
 
+use super::args::{Arg, ArgError, InstantiateArgs, StatusOut};
+use super::buffers::{Inputs, ParamValues};
+use super::constants::{GRID_TOLERANCE, MAX_CYCLES_PER_STEP, TIME_TOLERANCE};
+use super::errors;
 use super::logger::{Category, Logger, Status};
+use super::model::{FmuState, Model};
 use super::model_description;
+use super::plan_source;
+use super::snapshot;
 use super::state::{self, Call, State};
-use super::variables::{Access, Causality, Start, Table, VarType, Variability, Variable};
-use crate::generator::limb::{Limb, LIMB_COUNT};
-use crate::generator::params::{ParamError, Params};
-use crate::generator::plan::{Plan, DEFAULT_PLAN_TOML};
-use crate::generator::wrench::Wrench;
-use crate::generator::{Generator, GeneratorError, Modification, Output, StepError, StepInput};
+use super::variables::{Binding, Causality, Table, VarType, Variability, Variable};
+use crate::generator::plan::Plan;
+use crate::generator::{Generator, Output, StepError};
 use fmi_sys::fmi2;
-use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 use std::ffi::{CStr, CString};
 use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
-/// `currentCommunicationPoint` may differ from the instance time by this fraction of dt.
-pub const TIME_TOLERANCE: f64 = 1e-3;
-/// A grid point within this fraction of dt after `t + h` still belongs to the step.
-pub const GRID_TOLERANCE: f64 = 1e-6;
-/// Largest `nvr` accepted (a larger one is taken as a corrupted argument).
-pub const MAX_NVR: usize = 1 << 16;
-/// Most control cycles one `fmi2DoStep` may run.
-pub const MAX_CYCLES_PER_STEP: u64 = 1 << 32;
-/// Name of the default plan file in the FMU's `resources/` directory.
-pub const DEFAULT_PLAN_FILE: &str = "default_plan.toml";
-
 const INSTANCE_MAGIC: u64 = 0x4d43_436f_4d49_6e73; // "MCCoMIns"
-const STATE_MAGIC: u64 = 0x4d43_436f_4d53_7461; // "MCCoMSta"
-const SERIAL_MAGIC: [u8; 8] = *b"MCCoMFMU";
-/// Bumped whenever the serialized state changes layout: 2 = CRC-32 frame ([`FRAME`]) and
-/// per-node contact parts in the generator window.
-const SERIAL_VERSION: u32 = 2;
-
-/// A bad pointer/length argument detected by the FFI layer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ArgError {
-    /// The named argument is NULL although its length is not zero.
-    Null(&'static str),
-    /// The named length is implausibly large.
-    TooLong(&'static str, usize),
-}
-
-impl fmt::Display for ArgError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ArgError::Null(name) => write!(f, "argument `{name}` is NULL"),
-            ArgError::TooLong(name, n) => write!(
-                f,
-                "argument `{name}` = {n} exceeds {MAX_NVR} (corrupted argument?)"
-            ),
-        }
-    }
-}
-
-/// An argument as checked by the FFI layer.
-pub type Arg<T> = Result<T, ArgError>;
-
-/// Parameters in FMI units, as buffered between `fmi2Set*` and the generator.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ParamValues {
-    /// `mass` \[kg\].
-    pub mass: f64,
-    /// `gravity` \[m/s²\].
-    pub gravity: f64,
-    /// `dt` \[s\].
-    pub dt: f64,
-    /// `previewTime` \[s\].
-    pub preview_time: f64,
-    /// `shortTermPoles[1..3]`.
-    pub poles: [f64; 3],
-    /// `angularMomentumRate.{x,y}` \[N·m\].
-    pub angular_momentum_rate: [f64; 2],
-    /// `minPendulumHeight` \[m\].
-    pub min_pendulum_height: f64,
-    /// `contactThreshold` \[N\].
-    pub contact_threshold: f64,
-    /// `contactDebounce` \[cycles\].
-    pub contact_debounce: i32,
-    /// `timingMargin` \[s\].
-    pub timing_margin: f64,
-    /// `landingSpeed` \[m/s\].
-    pub landing_speed: f64,
-    /// `friction`.
-    pub friction: f64,
-    /// `contactSensing`.
-    pub contact_sensing: bool,
-}
-
-impl ParamValues {
-    const ZERO: ParamValues = ParamValues {
-        mass: 0.0,
-        gravity: 0.0,
-        dt: 0.0,
-        preview_time: 0.0,
-        poles: [0.0; 3],
-        angular_momentum_rate: [0.0; 2],
-        min_pendulum_height: 0.0,
-        contact_threshold: 0.0,
-        contact_debounce: 0,
-        timing_margin: 0.0,
-        landing_speed: 0.0,
-        friction: 0.0,
-        contact_sensing: false,
-    };
-
-    fn real_mut(&mut self, a: Access) -> Option<&mut f64> {
-        Some(match a {
-            Access::Mass => &mut self.mass,
-            Access::Gravity => &mut self.gravity,
-            Access::Dt => &mut self.dt,
-            Access::PreviewTime => &mut self.preview_time,
-            Access::Pole(i) => self.poles.get_mut(usize::from(i))?,
-            Access::AngularMomentumRate(i) => self.angular_momentum_rate.get_mut(usize::from(i))?,
-            Access::MinPendulumHeight => &mut self.min_pendulum_height,
-            Access::ContactThreshold => &mut self.contact_threshold,
-            Access::TimingMargin => &mut self.timing_margin,
-            Access::LandingSpeed => &mut self.landing_speed,
-            Access::Friction => &mut self.friction,
-            _ => return None,
-        })
-    }
-
-    fn real(&self, a: Access) -> Option<f64> {
-        let mut c = *self;
-        c.real_mut(a).map(|v| *v)
-    }
-
-    /// Convert to the core's [`Params`] and validate; the error names the FMI variable.
-    pub fn to_params(&self, table: &Table) -> Result<Params, String> {
-        let name = |a| table.name_of(a).to_string();
-        if !self.dt.is_finite() || self.dt <= 0.0 {
-            return Err(format!(
-                "parameter `{}` = {}: must be > 0 s",
-                name(Access::Dt),
-                self.dt
-            ));
-        }
-        let steps = self.preview_time / self.dt;
-        let n = steps.round();
-        if !steps.is_finite() || (steps - n).abs() > 1e-6 * n.abs().max(1.0) {
-            return Err(format!(
-                "parameter `{}` = {} s is not an integer multiple of `{}` = {} s ({steps} control periods)",
-                name(Access::PreviewTime),
-                self.preview_time,
-                name(Access::Dt),
-                self.dt
-            ));
-        }
-        if !(2.0..=100_000.0).contains(&n) {
-            return Err(format!(
-                "parameter `{}` = {} s: must be 2 to 100000 control periods of `{}` = {} s (got {n})",
-                name(Access::PreviewTime),
-                self.preview_time,
-                name(Access::Dt),
-                self.dt
-            ));
-        }
-        let debounce = u32::try_from(self.contact_debounce).map_err(|_| {
-            format!(
-                "parameter `{}` = {}: must be >= 0 cycles",
-                name(Access::ContactDebounce),
-                self.contact_debounce
-            )
-        })?;
-        let p = Params {
-            mass: self.mass,
-            gravity: self.gravity,
-            dt: self.dt,
-            preview_steps: n as usize,
-            short_term_poles: self.poles,
-            angular_momentum_rate: self.angular_momentum_rate,
-            min_pendulum_height: self.min_pendulum_height,
-            contact_threshold: self.contact_threshold,
-            contact_debounce: debounce,
-            timing_margin: self.timing_margin,
-            landing_speed: self.landing_speed,
-            friction: self.friction,
-        };
-        p.validate().map_err(|e| param_error(table, &e, self))?;
-        Ok(p)
-    }
-}
-
-/// A core parameter error in FMI terms.
-fn param_error(table: &Table, e: &ParamError, values: &ParamValues) -> String {
-    match e {
-        ParamError::OutOfRange {
-            field: "preview_steps",
-            value,
-            message,
-        } => format!(
-            "parameter `{}` = {} s ({value} control periods): {message}",
-            table.name_of(Access::PreviewTime),
-            values.preview_time
-        ),
-        ParamError::OutOfRange {
-            field,
-            value,
-            message,
-        } => {
-            format!(
-                "parameter `{}` = {value}: {message}",
-                table.fmi_name_of_core_field(field)
-            )
-        }
-        ParamError::Fixed { field, old, new } => format!(
-            "parameter `{}` is fixed after initialization (was {old}, got {new})",
-            table.fmi_name_of_core_field(field)
-        ),
-    }
-}
-
-/// Inputs in FMI units (held constant over a communication step).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Inputs {
-    /// Measured force per limb \[N\].
-    pub force: [[f64; 3]; LIMB_COUNT],
-    /// Measured moment per limb \[N·m\].
-    pub moment: [[f64; 3]; LIMB_COUNT],
-    /// `modification.nextLandingOffset` \[m\].
-    pub landing_offset: [f64; 3],
-    /// `modification.currentDurationChange` \[s\].
-    pub current_duration_change: f64,
-    /// `modification.nextDurationChange` \[s\].
-    pub next_duration_change: f64,
-    /// `modification.comHeightOffset` \[m\].
-    pub com_height_offset: f64,
-}
-
-impl Inputs {
-    fn real_mut(&mut self, a: Access) -> Option<&mut f64> {
-        Some(match a {
-            Access::MeasuredForce(l, i) => self.force[l.index()].get_mut(usize::from(i))?,
-            Access::MeasuredMoment(l, i) => self.moment[l.index()].get_mut(usize::from(i))?,
-            Access::LandingOffset(i) => self.landing_offset.get_mut(usize::from(i))?,
-            Access::CurrentDurationChange => &mut self.current_duration_change,
-            Access::NextDurationChange => &mut self.next_duration_change,
-            Access::ComHeightOffset => &mut self.com_height_offset,
-            _ => return None,
-        })
-    }
-
-    fn real(&self, a: Access) -> Option<f64> {
-        let mut c = *self;
-        c.real_mut(a).map(|v| *v)
-    }
-
-    /// The first non-finite input, if any.
-    fn first_non_finite(&self) -> Option<(Access, f64)> {
-        for l in Limb::ALL {
-            for i in 0..3u8 {
-                let f = self.force[l.index()][usize::from(i)];
-                if !f.is_finite() {
-                    return Some((Access::MeasuredForce(l, i), f));
-                }
-                let m = self.moment[l.index()][usize::from(i)];
-                if !m.is_finite() {
-                    return Some((Access::MeasuredMoment(l, i), m));
-                }
-            }
-        }
-        for i in 0..3u8 {
-            let v = self.landing_offset[usize::from(i)];
-            if !v.is_finite() {
-                return Some((Access::LandingOffset(i), v));
-            }
-        }
-        [
-            (Access::CurrentDurationChange, self.current_duration_change),
-            (Access::NextDurationChange, self.next_duration_change),
-            (Access::ComHeightOffset, self.com_height_offset),
-        ]
-        .into_iter()
-        .find(|(_, v)| !v.is_finite())
-    }
-
-    /// The core's per-cycle input.
-    pub fn step_input(&self, contact_sensing: bool) -> StepInput {
-        let mut wrench = [Wrench::default(); LIMB_COUNT];
-        for (i, w) in wrench.iter_mut().enumerate() {
-            w.force = Vector3::from(self.force[i]);
-            w.moment = Vector3::from(self.moment[i]);
-        }
-        StepInput {
-            wrench,
-            contact_sensing,
-            modification: Modification {
-                next_landing_offset: Vector3::from(self.landing_offset),
-                current_duration_change: self.current_duration_change,
-                next_duration_change: self.next_duration_change,
-                com_height_offset: self.com_height_offset,
-            },
-        }
-    }
-}
-
-/// Everything an FMU state contains (the whole model side of an instance).
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct Model {
-    state: State,
-    params: ParamValues,
-    plan: String,
-    inputs: Inputs,
-    start_time: f64,
-    stop_time: Option<f64>,
-    /// Instance (communication) time.
-    time: f64,
-    /// Control cycles done since initialization.
-    cycle: u64,
-    generator: Option<Generator>,
-    /// Parameters or plan changed since `generator` was built (before initialization ends).
-    stale: bool,
-    last_successful_time: f64,
-    terminate_requested: bool,
-    compute_time_us: f64,
-}
-
-impl Model {
-    /// A model with every variable at its start value from the table (state Instantiated).
-    pub fn initial(table: &Table) -> Model {
-        let mut m = Model {
-            state: State::Instantiated,
-            params: ParamValues::ZERO,
-            plan: String::new(),
-            inputs: Inputs::default(),
-            start_time: 0.0,
-            stop_time: None,
-            time: 0.0,
-            cycle: 0,
-            generator: None,
-            stale: true,
-            last_successful_time: 0.0,
-            terminate_requested: false,
-            compute_time_us: 0.0,
-        };
-        for v in table.variables() {
-            match &v.start {
-                Some(Start::Real(x)) => {
-                    if let Some(slot) = m
-                        .params
-                        .real_mut(v.access)
-                        .or_else(|| m.inputs.real_mut(v.access))
-                    {
-                        *slot = *x;
-                    }
-                }
-                Some(Start::Integer(i)) if v.access == Access::ContactDebounce => {
-                    m.params.contact_debounce = *i
-                }
-                Some(Start::Boolean(b)) if v.access == Access::ContactSensing => {
-                    m.params.contact_sensing = *b
-                }
-                Some(Start::String(s)) if v.access == Access::Plan => m.plan = s.clone(),
-                _ => {}
-            }
-        }
-        m
-    }
-
-    /// The generator, if built.
-    pub fn generator(&self) -> Option<&Generator> {
-        self.generator.as_ref()
-    }
-}
-
-/// An FMU state (`fmi2FMUstate` points to one).
-#[derive(Clone, Debug)]
-pub struct FmuState {
-    magic: u64,
-    model: Model,
-}
-
-impl FmuState {
-    fn check(&self) -> Result<(), String> {
-        if self.magic == STATE_MAGIC {
-            Ok(())
-        } else {
-            Err("argument `FMUstate` is not an FMU state of this FMU".to_string())
-        }
-    }
-
-    /// The snapshot's model.
-    pub fn model(&self) -> &Model {
-        &self.model
-    }
-}
-
-/// Bytes before the postcard payload of a serialized FMU state: CRC-32 (little endian) of
-/// the rest of the frame, then the payload length (u32, little endian). The checksum makes a
-/// state damaged in storage a clear error instead of a parseable state with a wrong value.
-const FRAME: usize = 8;
-
-/// The payload of a serialized FMU state, after checking its length and checksum.
-fn unframe(bytes: &[u8]) -> Result<&[u8], String> {
-    let total = bytes.len();
-    if total < FRAME {
-        return Err(format!("serialized FMU state of {total} bytes is too short"));
-    }
-    let crc = u32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]);
-    let n = u32::from_le_bytes([bytes[4], bytes[5], bytes[6], bytes[7]]) as usize;
-    let Some(payload) = bytes.get(FRAME..FRAME.saturating_add(n)) else {
-        return Err(format!(
-            "serialized FMU state of {total} bytes is truncated (its frame announces {n} bytes of data)"
-        ));
-    };
-    if crc32fast::hash(&bytes[4..FRAME + n]) != crc {
-        return Err(format!(
-            "serialized FMU state of {total} bytes is damaged (checksum mismatch)"
-        ));
-    }
-    Ok(payload)
-}
-
-#[derive(Serialize, Deserialize)]
-struct Header {
-    magic: [u8; 8],
-    version: u32,
-    guid: String,
-}
-
-#[derive(Serialize)]
-struct SerRef<'a> {
-    header: Header,
-    model: &'a Model,
-}
-
-#[derive(Deserialize)]
-struct SerOwned {
-    header: Header,
-    model: Model,
-}
-
-/// Arguments of `fmi2Instantiate` after the FFI layer read them.
-pub struct InstantiateArgs<'a> {
-    /// `instanceName`.
-    pub instance_name: Option<&'a CStr>,
-    /// `fmuType`.
-    pub fmu_type: fmi2::fmi2Type,
-    /// `fmuGUID`.
-    pub guid: Option<&'a CStr>,
-    /// `fmuResourceLocation`.
-    pub resource_location: Option<&'a CStr>,
-    /// `functions->logger`.
-    pub logger: fmi2::fmi2CallbackLogger,
-    /// `functions->componentEnvironment`.
-    pub environment: fmi2::fmi2ComponentEnvironment,
-    /// `loggingOn`.
-    pub logging_on: bool,
-}
 
 /// One FMU instance.
 pub struct Instance {
@@ -492,33 +69,6 @@ impl fmt::Debug for Instance {
             .field("state", &self.model.state)
             .finish()
     }
-}
-
-/// Parse `fmuResourceLocation` (a `file:` URI) into a directory path.
-pub fn resource_dir(uri: &str) -> Option<PathBuf> {
-    let rest = uri
-        .strip_prefix("file://")
-        .or_else(|| uri.strip_prefix("file:"))?;
-    // `file://localhost/x`, `file:///x` and `file:/x` all name /x.
-    let rest = rest.strip_prefix("localhost").unwrap_or(rest);
-    if !rest.starts_with('/') {
-        return None;
-    }
-    let bytes = rest.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' && i + 2 < bytes.len() {
-            let hex = std::str::from_utf8(&bytes[i + 1..i + 3]).ok()?;
-            out.push(u8::from_str_radix(hex, 16).ok()?);
-            i += 3;
-        } else {
-            out.push(bytes[i]);
-            i += 1;
-        }
-    }
-    let s = String::from_utf8(out).ok()?;
-    Some(PathBuf::from(s))
 }
 
 impl Instance {
@@ -565,7 +115,7 @@ impl Instance {
                 None
             }
             Some(uri) => {
-                let dir = resource_dir(&uri);
+                let dir = plan_source::resource_dir(&uri);
                 if dir.is_none() {
                     logger.warning(&format!(
                         "fmi2Instantiate: fmuResourceLocation `{uri}` is not a file: URI; the built-in copy of the default plan will be used"
@@ -574,14 +124,13 @@ impl Instance {
                 dir
             }
         };
-        install_quiet_panic_hook();
         let inst = Instance {
             magic: INSTANCE_MAGIC,
             logger,
             name,
             resources,
             table,
-            model: Model::initial(table),
+            model: Model::initial(),
             strings: Vec::new(),
         };
         inst.logger
@@ -618,8 +167,9 @@ impl Instance {
         Status::Error
     }
 
-    /// The one place where the call-sequence rules are checked.
-    fn enter(&self, call: Call) -> Result<(), Status> {
+    /// The one place where the call-sequence rules are checked (the boundary calls it
+    /// before every method below); `Err` is the status to return, already logged.
+    pub fn enter(&self, call: Call) -> Result<(), Status> {
         match state::check(call, self.model.state) {
             Ok(()) => {
                 self.logger
@@ -656,12 +206,11 @@ impl Instance {
         );
     }
 
+    // ---- lifecycle -----------------------------------------------------------------
+
     /// `fmi2SetDebugLogging`.
     pub fn set_debug_logging(&mut self, on: bool, categories: Arg<Vec<Option<&CStr>>>) -> Status {
         let call = Call::SetDebugLogging;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         let cats = match categories {
             Ok(c) => c,
             Err(e) => return self.fail(call, e),
@@ -685,9 +234,6 @@ impl Instance {
     /// `fmi2SetupExperiment` (the tolerance is ignored: the generator has a fixed grid).
     pub fn setup_experiment(&mut self, _tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
         let call = Call::SetupExperiment;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         if !start.is_finite() {
             return self.fail(call, format!("startTime = {start} is not finite"));
         }
@@ -707,21 +253,14 @@ impl Instance {
 
     /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Status {
-        if let Err(s) = self.enter(Call::EnterInitializationMode) {
-            return s;
-        }
         self.model.state = State::InitializationMode;
         Status::Ok
     }
 
     /// `fmi2ExitInitializationMode`: builds the generator from the parameters and plan.
     pub fn exit_initialization_mode(&mut self) -> Status {
-        let call = Call::ExitInitializationMode;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         if let Err(msg) = self.ensure_generator() {
-            return self.fail(call, msg);
+            return self.fail(Call::ExitInitializationMode, msg);
         }
         let m = &mut self.model;
         m.state = State::StepComplete;
@@ -743,87 +282,25 @@ impl Instance {
         if self.model.generator.is_some() && !self.model.stale {
             return Ok(());
         }
-        let params = self.model.params.to_params(self.table)?;
+        let params = self
+            .model
+            .params
+            .to_params()
+            .map_err(|e| errors::param_error(self.table, &e))?;
         let (plan, source) = self.load_plan(&self.model.plan)?;
-        let g = Generator::new(params, plan).map_err(|e| self.generator_error(&e, &source))?;
+        let g = Generator::new(params, plan).map_err(|e| errors::generator_error(self.table, &e, &source))?;
         self.model.generator = Some(g);
         self.model.stale = false;
         Ok(())
     }
 
-    fn generator_error(&self, e: &GeneratorError, source: &str) -> String {
-        match e {
-            GeneratorError::Param(p) => param_error(self.table, p, &self.model.params),
-            other => format!(
-                "parameter `{}` ({source}): {other}",
-                self.table.name_of(Access::Plan)
-            ),
-        }
-    }
-
-    /// Read and parse the plan named by the `plan` parameter value. Returns the plan and a
-    /// description of where it came from.
+    /// The plan a value of `plan` names, and where it came from.
     fn load_plan(&self, value: &str) -> Result<(Plan, String), String> {
-        let pname = self.table.name_of(Access::Plan);
-        let (text, source) = if value.trim().is_empty() {
-            match &self.resources {
-                Some(dir) => {
-                    let path = default_plan_path(dir);
-                    match std::fs::read_to_string(&path) {
-                        Ok(t) => (t, format!("default plan `{}`", path.display())),
-                        Err(e) => {
-                            return Err(format!(
-                                "parameter `{pname}` is empty but the default plan `{}` cannot be read: {e}",
-                                path.display()
-                            ))
-                        }
-                    }
-                }
-                None => (DEFAULT_PLAN_TOML.to_string(), "built-in default plan".to_string()),
-            }
-        } else if value.contains('\n') || value.contains('=') {
-            (value.to_string(), "inline TOML text".to_string())
-        } else {
-            let path = self.plan_path(value);
-            match std::fs::read_to_string(&path) {
-                Ok(t) => (t, format!("file `{}`", path.display())),
-                Err(e) => {
-                    return Err(format!(
-                        "parameter `{pname}`: cannot read plan file `{}`: {e}",
-                        path.display()
-                    ))
-                }
-            }
-        };
-        let plan = Plan::from_toml_str(&text).map_err(|e| format!("parameter `{pname}` ({source}): {e}"))?;
-        Ok((plan, source))
-    }
-
-    /// A plan path: `file:` URIs are accepted; a relative path is taken from the working
-    /// directory, or from the FMU's `resources/` when it does not exist there.
-    fn plan_path(&self, value: &str) -> PathBuf {
-        let value = value.trim();
-        let p = if value.starts_with("file:") {
-            resource_dir(value).unwrap_or_else(|| PathBuf::from(value))
-        } else {
-            PathBuf::from(value)
-        };
-        if p.is_relative() && !p.exists() {
-            if let Some(dir) = &self.resources {
-                let alt = dir.join(&p);
-                if alt.exists() {
-                    return alt;
-                }
-            }
-        }
-        p
+        plan_source::load(value, self.resources.as_deref(), self.table.plan_name())
     }
 
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Status {
-        if let Err(s) = self.enter(Call::Terminate) {
-            return s;
-        }
         self.model.state = State::Terminated;
         self.logger
             .event(|| format!("fmi2Terminate at t = {} s", self.model.time));
@@ -832,23 +309,20 @@ impl Instance {
 
     /// `fmi2Reset`: every variable back to its start value, state Instantiated.
     pub fn reset(&mut self) -> Status {
-        if let Err(s) = self.enter(Call::Reset) {
-            return s;
-        }
-        self.model = Model::initial(self.table);
+        self.model = Model::initial();
         self.logger
             .event(|| "fmi2Reset: back to state Instantiated".to_string());
         Status::Ok
     }
 
-    /// `fmi2FreeInstance` check (the FFI layer frees in any case).
+    /// `fmi2FreeInstance` (the FFI layer frees in any case; it calls this without the
+    /// boundary, so the call sequence is checked here, for the log only).
     pub fn free_instance(&mut self) {
-        // An illegal call is logged, but the memory is released anyway.
         let _ = self.enter(Call::FreeInstance);
         self.magic = 0;
     }
 
-    // ---- get ---------------------------------------------------------------------
+    // ---- get -----------------------------------------------------------------------
 
     /// The variable of value reference `r`, which must exist and be of type `ty`.
     fn lookup(&self, call: Call, r: u32, ty: VarType) -> Result<&'static Variable, Status> {
@@ -891,65 +365,17 @@ impl Instance {
         self.model.generator.as_ref().map(|g| g.output())
     }
 
-    fn real_value(&self, a: Access) -> f64 {
-        if let Some(v) = self.model.params.real(a).or_else(|| self.model.inputs.real(a)) {
-            return v;
-        }
-        if a == Access::ComputeTime {
-            return self.model.compute_time_us;
-        }
-        let Some(o) = self.output() else { return 0.0 };
-        let ax = |i: u8| usize::from(i);
-        match a {
-            Access::Com(i) => o.com[ax(i)],
-            Access::ComVel(i) => o.com_vel[ax(i)],
-            Access::ComAcc(i) => o.com_acc[ax(i)],
-            Access::Zmp(i) => o.zmp[ax(i)],
-            Access::PlannedZmp(i) => o.planned_zmp[ax(i)],
-            Access::FeasibleZmp(i) => o.feasible_zmp[ax(i)],
-            Access::Omega(i) => o.omega[ax(i)],
-            Access::PhaseTimeLeft => o.phase_time_left,
-            Access::TimingShift => o.timing_shift,
-            Access::LimbPosition(l, i) => o.limbs[l.index()].position[ax(i)],
-            Access::LimbVelocity(l, i) => o.limbs[l.index()].velocity[ax(i)],
-            Access::Ratio(l, i) => o.limbs[l.index()].ratio[ax(i)],
-            Access::Force(l, i) => o.limbs[l.index()].wrench.force[ax(i)],
-            Access::Moment(l, i) => o.limbs[l.index()].wrench.moment[ax(i)],
-            _ => 0.0,
-        }
-    }
-
-    fn integer_value(&self, a: Access) -> i32 {
-        let sat = |v: usize| i32::try_from(v).unwrap_or(i32::MAX);
-        match (a, self.output()) {
-            (Access::ContactDebounce, _) => self.model.params.contact_debounce,
-            (Access::Phase, Some(o)) => sat(o.phase),
-            (Access::MissedContacts, Some(o)) => i32::try_from(o.missed_contacts).unwrap_or(i32::MAX),
-            (Access::QpStatus, Some(o)) => super::qp_status_code(&o.qp_status),
-            _ => 0,
-        }
-    }
-
-    fn boolean_value(&self, a: Access) -> bool {
-        match (a, self.output()) {
-            (Access::ContactSensing, _) => self.model.params.contact_sensing,
-            (Access::InContact(l), Some(o)) => o.limbs[l.index()].in_contact,
-            (Access::ContactDetected(l), Some(o)) => o.limbs[l.index()].contact_detected,
-            _ => false,
-        }
-    }
-
+    /// Write the value of every variable in `vr` (resolved to type `ty`) to `values`;
+    /// `read` gets copies of the buffers (bindings address them mutably), the generator's
+    /// output and the compute time.
     fn get_values<T>(
         &mut self,
         call: Call,
         ty: VarType,
         vr: Arg<&[u32]>,
         values: Arg<&mut [T]>,
-        read: impl Fn(&Self, Access) -> T,
+        read: impl Fn(&mut Reader<'_>, &Variable) -> T,
     ) -> Status {
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         let (vr, values) = match (vr, values) {
             (Ok(v), Ok(x)) => (v, x),
             (Err(e), _) | (_, Err(e)) => return self.fail(call, e),
@@ -957,9 +383,15 @@ impl Instance {
         if let Err(s) = self.resolve_get(call, vr, ty) {
             return s;
         }
+        let mut reader = Reader {
+            params: self.model.params,
+            inputs: self.model.inputs,
+            output: self.output(),
+            compute_time_us: self.model.compute_time_us,
+        };
         for (r, out) in vr.iter().zip(values.iter_mut()) {
             if let Some(v) = self.table.by_vr(*r) {
-                *out = read(self, v.access);
+                *out = read(&mut reader, v);
             }
         }
         Status::Ok
@@ -967,24 +399,37 @@ impl Instance {
 
     /// `fmi2GetReal`.
     pub fn get_real(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [f64]>) -> Status {
-        self.get_values(Call::GetReal, VarType::Real, vr, values, Self::real_value)
+        self.get_values(Call::GetReal, VarType::Real, vr, values, |r, v| {
+            match v.binding {
+                Binding::RealParam(slot) => *slot(&mut r.params, v.at),
+                Binding::RealInput(slot) => *slot(&mut r.inputs, v.at),
+                Binding::RealOutput(get) => r.output.map_or(0.0, |o| get(o, v.at)),
+                Binding::ComputeTime => r.compute_time_us,
+                // resolve_get checked the type.
+                _ => 0.0,
+            }
+        })
     }
 
     /// `fmi2GetInteger`.
     pub fn get_integer(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [i32]>) -> Status {
-        self.get_values(
-            Call::GetInteger,
-            VarType::Integer,
-            vr,
-            values,
-            Self::integer_value,
-        )
+        self.get_values(Call::GetInteger, VarType::Integer, vr, values, |r, v| {
+            match v.binding {
+                Binding::IntegerParam(slot) => *slot(&mut r.params, v.at),
+                Binding::IntegerOutput(get) => r.output.map_or(0, |o| get(o, v.at)),
+                _ => 0,
+            }
+        })
     }
 
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [fmi2::fmi2Boolean]>) -> Status {
-        self.get_values(Call::GetBoolean, VarType::Boolean, vr, values, |s, a| {
-            fmi2::fmi2Boolean::from(s.boolean_value(a))
+        self.get_values(Call::GetBoolean, VarType::Boolean, vr, values, |r, v| {
+            fmi2::fmi2Boolean::from(match v.binding {
+                Binding::StepSwitch(slot) => *slot(&mut r.params, v.at),
+                Binding::BooleanOutput(get) => r.output.is_some_and(|o| get(o, v.at)),
+                _ => false,
+            })
         })
     }
 
@@ -992,9 +437,6 @@ impl Instance {
     /// instance.
     pub fn get_string(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [fmi2::fmi2String]>) -> Status {
         let call = Call::GetString;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         let (vr, values) = match (vr, values) {
             (Ok(v), Ok(x)) => (v, x),
             (Err(e), _) | (_, Err(e)) => return self.fail(call, e),
@@ -1006,13 +448,13 @@ impl Instance {
         self.strings
             .push(CString::new(self.model.plan.replace('\0', "")).unwrap_or_default());
         for out in values.iter_mut() {
-            // `plan` is the only String variable.
+            // `plan` is the only String variable (Binding::Plan).
             *out = self.strings[0].as_ptr();
         }
         Status::Ok
     }
 
-    // ---- set ---------------------------------------------------------------------
+    // ---- set -----------------------------------------------------------------------
 
     /// Check every value reference of a setter before anything changes.
     fn resolve_set(&self, call: Call, vr: &[u32], ty: VarType) -> Result<(), Status> {
@@ -1047,9 +489,9 @@ impl Instance {
             return Ok(());
         }
         if self.model.state == State::StepComplete {
-            let p = new.to_params(self.table)?;
+            let p = new.to_params().map_err(|e| errors::param_error(self.table, &e))?;
             if let Some(g) = self.model.generator.as_mut() {
-                g.set_params(p).map_err(|e| param_error(self.table, &e, &new))?;
+                g.set_params(p).map_err(|e| errors::param_error(self.table, &e))?;
             }
         } else {
             self.model.stale = true;
@@ -1058,8 +500,8 @@ impl Instance {
         Ok(())
     }
 
-    /// Common start of every `fmi2Set*`: the call-sequence check, the argument check and the
-    /// value references (known, of type `ty`, settable in this state), in that order.
+    /// Common start of every `fmi2Set*`: the argument check and the value references
+    /// (known, of type `ty`, settable in this state), in that order.
     fn begin_set<'v, T>(
         &self,
         call: Call,
@@ -1067,13 +509,24 @@ impl Instance {
         values: Arg<T>,
         ty: VarType,
     ) -> Result<(&'v [u32], T), Status> {
-        self.enter(call)?;
         let (vr, values) = match (vr, values) {
             (Ok(v), Ok(x)) => (v, x),
             (Err(e), _) | (_, Err(e)) => return Err(self.fail(call, e)),
         };
         self.resolve_set(call, vr, ty)?;
         Ok((vr, values))
+    }
+
+    /// The variables of checked value references, each with its value.
+    fn with_values<'a, T>(
+        &self,
+        vr: &'a [u32],
+        values: &'a [T],
+    ) -> impl Iterator<Item = (&'static Variable, &'a T)> {
+        let table = self.table;
+        vr.iter()
+            .zip(values)
+            .filter_map(move |(r, x)| table.by_vr(*r).map(|v| (v, x)))
     }
 
     /// `fmi2SetReal`: all or nothing.
@@ -1085,11 +538,12 @@ impl Instance {
         };
         let mut params = self.model.params;
         let mut inputs = self.model.inputs;
-        for (r, x) in vr.iter().zip(values) {
-            if let Some(v) = self.table.by_vr(*r) {
-                if let Some(slot) = params.real_mut(v.access).or_else(|| inputs.real_mut(v.access)) {
-                    *slot = *x;
-                }
+        for (v, x) in self.with_values(vr, values) {
+            match v.binding {
+                Binding::RealParam(slot) => *slot(&mut params, v.at) = *x,
+                Binding::RealInput(slot) => *slot(&mut inputs, v.at) = *x,
+                // resolve_set checked type and causality.
+                _ => {}
             }
         }
         if let Err(msg) = self.apply_params(params) {
@@ -1107,9 +561,9 @@ impl Instance {
             Err(s) => return s,
         };
         let mut params = self.model.params;
-        for (r, x) in vr.iter().zip(values) {
-            if self.table.by_vr(*r).map(|v| v.access) == Some(Access::ContactDebounce) {
-                params.contact_debounce = *x;
+        for (v, x) in self.with_values(vr, values) {
+            if let Binding::IntegerParam(slot) = v.binding {
+                *slot(&mut params, v.at) = *x;
             }
         }
         match self.apply_params(params) {
@@ -1120,15 +574,14 @@ impl Instance {
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vr: Arg<&[u32]>, values: Arg<&[fmi2::fmi2Boolean]>) -> Status {
-        let call = Call::SetBoolean;
-        let (vr, values) = match self.begin_set(call, vr, values, VarType::Boolean) {
+        let (vr, values) = match self.begin_set(Call::SetBoolean, vr, values, VarType::Boolean) {
             Ok(args) => args,
             Err(s) => return s,
         };
-        for (r, x) in vr.iter().zip(values) {
-            if self.table.by_vr(*r).map(|v| v.access) == Some(Access::ContactSensing) {
+        for (v, x) in self.with_values(vr, values) {
+            if let Binding::StepSwitch(slot) = v.binding {
                 // Only enters the per-cycle input: no validation, no rebuild needed.
-                self.model.params.contact_sensing = *x != 0;
+                *slot(&mut self.model.params, v.at) = *x != 0;
             }
         }
         Status::Ok
@@ -1167,7 +620,7 @@ impl Instance {
             return self.fail(call, "no generator to replan");
         };
         if let Err(e) = g.replan(plan) {
-            let msg = self.generator_error(&e, &source);
+            let msg = errors::generator_error(self.table, &e, &source);
             return self.fail(call, format!("{msg}; the old plan keeps running"));
         }
         self.model.plan = text;
@@ -1180,14 +633,11 @@ impl Instance {
         Status::Ok
     }
 
-    // ---- step --------------------------------------------------------------------
+    // ---- step ----------------------------------------------------------------------
 
     /// `fmi2DoStep`: run every control cycle on the grid in `(t, t + h]`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         let call = Call::DoStep;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         let m = &self.model;
         let dt = m.params.dt;
         if !h.is_finite() || h <= 0.0 {
@@ -1203,15 +653,6 @@ impl Instance {
                     "currentCommunicationPoint = {t} s does not match the FMU time {} s (tolerance {} s)",
                     m.time,
                     TIME_TOLERANCE * dt
-                ),
-            );
-        }
-        if let Some((a, v)) = m.inputs.first_non_finite() {
-            return self.fail(
-                call,
-                format!(
-                    "input `{}` = {v} is not finite; the step was not done",
-                    self.table.name_of(a)
                 ),
             );
         }
@@ -1250,16 +691,18 @@ impl Instance {
                 }
             }
         }
-        self.model.compute_time_us = started.elapsed().as_secs_f64() * 1e6;
         let Some(e) = failure else {
+            self.model.compute_time_us = started.elapsed().as_secs_f64() * 1e6;
             self.model.time = t + h;
             self.model.last_successful_time = self.model.time;
             return Status::Ok;
         };
         if self.model.cycle == first_cycle {
-            return self.fail(call, format!("control cycle refused: {e}; the step was not done"));
+            // The core refused the inputs before the first cycle changed anything.
+            return self.fail(call, errors::step_refused(self.table, &e));
         }
         let m = &mut self.model;
+        m.compute_time_us = started.elapsed().as_secs_f64() * 1e6;
         m.last_successful_time = m.start_time + m.cycle as f64 * dt;
         m.time = m.last_successful_time;
         m.state = State::StepFailed;
@@ -1275,21 +718,15 @@ impl Instance {
         Status::Discard
     }
 
-    /// `fmi2CancelStep` (never legal: steps are synchronous).
+    /// `fmi2CancelStep` (never legal: steps are synchronous, so the boundary refuses it).
     pub fn cancel_step(&mut self) -> Status {
-        match self.enter(Call::CancelStep) {
-            Err(s) => s,
-            Ok(()) => Status::Ok,
-        }
+        Status::Ok
     }
 
     /// `fmi2GetStatus` and its typed variants. Only `fmi2LastSuccessfulTime` (Real) and
     /// `fmi2Terminated` (Boolean) exist: steps are synchronous, so there is never a pending
     /// step to report on.
     pub fn get_status(&mut self, call: Call, kind: fmi2::fmi2StatusKind, out: StatusOut<'_>) -> Status {
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         match (kind, out) {
             (_, StatusOut::Status(Err(e)) | StatusOut::Real(Err(e)) | StatusOut::Integer(Err(e))) => {
                 self.fail(call, e)
@@ -1313,20 +750,14 @@ impl Instance {
 
     /// Functions that are exported but not supported (Model Exchange, derivatives).
     pub fn unsupported(&mut self, call: Call, what: &str) -> Status {
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         self.fail(call, what)
     }
 
-    // ---- FMU state ---------------------------------------------------------------
+    // ---- FMU state -----------------------------------------------------------------
 
     /// `fmi2GetFMUstate`: a new snapshot, or overwrite `*slot` when it holds one.
     pub fn get_fmu_state(&mut self, slot: Arg<&mut Option<Box<FmuState>>>) -> Status {
         let call = Call::GetFmuState;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         let slot = match slot {
             Ok(s) => s,
             Err(e) => return self.fail(call, e),
@@ -1336,47 +767,31 @@ impl Instance {
                 if let Err(msg) = existing.check() {
                     return self.fail(call, msg);
                 }
-                existing.model.clone_from(&self.model);
+                existing.set_model(&self.model);
             }
-            None => {
-                *slot = Some(Box::new(FmuState {
-                    magic: STATE_MAGIC,
-                    model: self.model.clone(),
-                }))
-            }
+            None => *slot = Some(Box::new(FmuState::new(self.model.clone()))),
         }
         Status::Ok
     }
 
     /// `fmi2SetFMUstate`: restore a snapshot (including its call-sequence state).
     pub fn set_fmu_state(&mut self, state: Arg<Option<&FmuState>>) -> Status {
-        let call = Call::SetFmuState;
-        if let Err(s) = self.enter(call) {
-            return s;
+        match self.state_and(Call::SetFmuState, state, Ok(())) {
+            Ok((st, ())) => {
+                self.model.clone_from(st.model());
+                Status::Ok
+            }
+            Err(s) => s,
         }
-        let st = match state {
-            Ok(Some(s)) => s,
-            Ok(None) => return self.fail(call, ArgError::Null("FMUstate")),
-            Err(e) => return self.fail(call, e),
-        };
-        if let Err(msg) = st.check() {
-            return self.fail(call, msg);
-        }
-        self.model.clone_from(&st.model);
-        Status::Ok
     }
 
     /// `fmi2FreeFMUstate`.
     pub fn free_fmu_state(&mut self, slot: Arg<&mut Option<Box<FmuState>>>) -> Status {
-        let call = Call::FreeFmuState;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         match slot {
             Ok(slot) => {
                 if let Some(st) = slot {
                     if let Err(msg) = st.check() {
-                        return self.fail(call, msg);
+                        return self.fail(Call::FreeFmuState, msg);
                     }
                 }
                 *slot = None;
@@ -1387,38 +802,36 @@ impl Instance {
         }
     }
 
-    fn header() -> Header {
-        Header {
-            magic: SERIAL_MAGIC,
-            version: SERIAL_VERSION,
-            guid: model_description::guid_of_built_in().to_string(),
-        }
+    /// A non-NULL FMU state of this FMU and a second argument; the errors are checked in
+    /// that order (NULL state, bad arguments, foreign state).
+    fn state_and<'s, T>(
+        &self,
+        call: Call,
+        state: Arg<Option<&'s FmuState>>,
+        other: Arg<T>,
+    ) -> Result<(&'s FmuState, T), Status> {
+        let (st, x) = match (state, other) {
+            (Ok(Some(st)), Ok(x)) => (st, x),
+            (Ok(None), _) => return Err(self.fail(call, ArgError::Null("FMUstate"))),
+            (Err(e), _) | (_, Err(e)) => return Err(self.fail(call, e)),
+        };
+        st.check().map_err(|msg| self.fail(call, msg))?;
+        Ok((st, x))
     }
 
     /// `fmi2SerializedFMUstateSize`.
     pub fn serialized_size(&mut self, state: Arg<Option<&FmuState>>, size: Arg<&mut usize>) -> Status {
         let call = Call::SerializedFmuStateSize;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
-        let (st, size) = match (state, size) {
-            (Ok(Some(st)), Ok(size)) => (st, size),
-            (Ok(None), _) => return self.fail(call, ArgError::Null("FMUstate")),
-            (Err(e), _) | (_, Err(e)) => return self.fail(call, e),
+        let (st, size) = match self.state_and(call, state, size) {
+            Ok(args) => args,
+            Err(s) => return s,
         };
-        if let Err(msg) = st.check() {
-            return self.fail(call, msg);
-        }
-        let r = SerRef {
-            header: Self::header(),
-            model: &st.model,
-        };
-        match postcard::serialize_with_flavor(&r, postcard::ser_flavors::Size::default()) {
+        match snapshot::encoded_len(model_description::guid_of_built_in(), st.model()) {
             Ok(n) => {
-                *size = FRAME + n;
+                *size = n;
                 Status::Ok
             }
-            Err(e) => self.fail(call, format!("cannot serialize the FMU state: {e}")),
+            Err(msg) => self.fail(call, msg),
         }
     }
 
@@ -1426,39 +839,13 @@ impl Instance {
     /// `fmi2SerializedFMUstateSize`.
     pub fn serialize_fmu_state(&mut self, state: Arg<Option<&FmuState>>, bytes: Arg<&mut [u8]>) -> Status {
         let call = Call::SerializeFmuState;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
-        let (st, bytes) = match (state, bytes) {
-            (Ok(Some(st)), Ok(b)) => (st, b),
-            (Ok(None), _) => return self.fail(call, ArgError::Null("FMUstate")),
-            (Err(e), _) | (_, Err(e)) => return self.fail(call, e),
+        let (st, bytes) = match self.state_and(call, state, bytes) {
+            Ok(args) => args,
+            Err(s) => return s,
         };
-        if let Err(msg) = st.check() {
-            return self.fail(call, msg);
-        }
-        let len = bytes.len();
-        let r = SerRef {
-            header: Self::header(),
-            model: &st.model,
-        };
-        let Some((frame, payload)) = bytes.split_at_mut_checked(FRAME) else {
-            return self.fail(call, format!("cannot serialize the FMU state into {len} bytes"));
-        };
-        match postcard::to_slice(&r, payload) {
-            Ok(used) => {
-                let n = used.len() as u32;
-                let mut crc = crc32fast::Hasher::new();
-                crc.update(&n.to_le_bytes());
-                crc.update(used);
-                frame[..4].copy_from_slice(&crc.finalize().to_le_bytes());
-                frame[4..].copy_from_slice(&n.to_le_bytes());
-                Status::Ok
-            }
-            Err(e) => self.fail(
-                call,
-                format!("cannot serialize the FMU state into {len} bytes: {e}"),
-            ),
+        match snapshot::encode(model_description::guid_of_built_in(), st.model(), bytes) {
+            Ok(()) => Status::Ok,
+            Err(msg) => self.fail(call, msg),
         }
     }
 
@@ -1469,146 +856,25 @@ impl Instance {
         slot: Arg<&mut Option<Box<FmuState>>>,
     ) -> Status {
         let call = Call::DeSerializeFmuState;
-        if let Err(s) = self.enter(call) {
-            return s;
-        }
         let (bytes, slot) = match (bytes, slot) {
             (Ok(b), Ok(s)) => (b, s),
             (Err(e), _) | (_, Err(e)) => return self.fail(call, e),
         };
-        let payload = match unframe(bytes) {
-            Ok(p) => p,
-            Err(msg) => return self.fail(call, msg),
-        };
-        let de: SerOwned = match postcard::from_bytes(payload) {
-            Ok(d) => d,
-            Err(e) => {
-                return self.fail(
-                    call,
-                    format!(
-                        "serialized FMU state of {} bytes is not readable: {e}",
-                        bytes.len()
-                    ),
-                )
+        match snapshot::decode::<Model>(model_description::guid_of_built_in(), bytes) {
+            Ok(model) => {
+                *slot = Some(Box::new(FmuState::new(model)));
+                Status::Ok
             }
-        };
-        let expected = Self::header();
-        if de.header.magic != expected.magic || de.header.version != expected.version {
-            return self.fail(
-                call,
-                "serialized FMU state is not from this FMU (bad magic or format version)",
-            );
+            Err(msg) => self.fail(call, msg),
         }
-        if de.header.guid != expected.guid {
-            return self.fail(
-                call,
-                format!(
-                    "serialized FMU state is from FMU GUID `{}`, this is `{}`",
-                    de.header.guid, expected.guid
-                ),
-            );
-        }
-        *slot = Some(Box::new(FmuState {
-            magic: STATE_MAGIC,
-            model: de.model,
-        }));
-        Status::Ok
     }
 }
 
-/// Where a `fmi2Get*Status` call writes its value.
-pub enum StatusOut<'a> {
-    /// `fmi2GetStatus`.
-    Status(Arg<&'a mut fmi2::fmi2Status>),
-    /// `fmi2GetRealStatus`.
-    Real(Arg<&'a mut f64>),
-    /// `fmi2GetIntegerStatus`.
-    Integer(Arg<&'a mut i32>),
-    /// `fmi2GetBooleanStatus`.
-    Boolean(Arg<&'a mut fmi2::fmi2Boolean>),
-    /// `fmi2GetStringStatus`.
-    String(Arg<&'a mut fmi2::fmi2String>),
-}
-
-std::thread_local! {
-    static IN_FMI_CALL: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
-}
-
-/// Marks the current thread as inside an FMI call while alive (panics there stay quiet).
-pub struct CallGuard(());
-
-impl CallGuard {
-    /// Enter an FMI call.
-    pub fn new() -> CallGuard {
-        IN_FMI_CALL.with(|c| c.set(c.get() + 1));
-        CallGuard(())
-    }
-}
-
-impl Default for CallGuard {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
-impl Drop for CallGuard {
-    fn drop(&mut self) {
-        IN_FMI_CALL.with(|c| c.set(c.get().saturating_sub(1)));
-    }
-}
-
-/// Keep panics inside FMI calls off stderr (they are logged through the master's logger
-/// instead); panics elsewhere go to the previous hook.
-fn install_quiet_panic_hook() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if IN_FMI_CALL.with(|c| c.get()) == 0 {
-                previous(info);
-            }
-        }));
-    });
-}
-
-/// The default plan file next to a resources directory (for tools).
-pub fn default_plan_path(resources: &Path) -> PathBuf {
-    resources.join(DEFAULT_PLAN_FILE)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn resource_uris() {
-        assert_eq!(
-            resource_dir("file:///tmp/a%20b/resources"),
-            Some(PathBuf::from("/tmp/a b/resources"))
-        );
-        assert_eq!(
-            resource_dir("file:/x/resources"),
-            Some(PathBuf::from("/x/resources"))
-        );
-        assert_eq!(resource_dir("file://localhost/x"), Some(PathBuf::from("/x")));
-        assert_eq!(resource_dir("file://otherhost/x"), None);
-        assert_eq!(resource_dir("http://x/y"), None);
-        assert_eq!(resource_dir("file:///bad%zz"), None);
-    }
-
-    #[test]
-    fn params_convert_with_fmi_names_in_errors() {
-        let t = Table::get();
-        let m = Model::initial(t);
-        assert_eq!(m.params.to_params(t).unwrap(), Params::default());
-        let mut p = m.params;
-        p.preview_time = 0.0051;
-        assert!(p.to_params(t).unwrap_err().contains("`previewTime`"));
-        let mut p = m.params;
-        p.poles[2] = 2.0;
-        assert!(p.to_params(t).unwrap_err().contains("`shortTermPoles[3]` = 2"));
-        let mut p = m.params;
-        p.preview_time = 0.005;
-        assert!(p.to_params(t).unwrap_err().contains("2 to 100000"));
-    }
+/// What a getter reads: copies of the buffers (the bindings address them mutably), the
+/// generator's output and the compute time.
+struct Reader<'a> {
+    params: ParamValues,
+    inputs: Inputs,
+    output: Option<&'a Output>,
+    compute_time_us: f64,
 }

@@ -8,9 +8,9 @@
 //! initial unknown depends on the parameters (the generator is built from all of them),
 //! `computeTime` on nothing.
 
+use super::constants::{MODEL_IDENTIFIER, TIME_TOLERANCE};
 use super::logger::Category;
-use super::variables::{Causality, Initial, Start, Table, Variable, UNITS};
-use super::MODEL_IDENTIFIER;
+use super::variables::{Binding, Causality, Initial, Start, Table, Variable, UNITS};
 use crate::generator::plan::{Plan, DEFAULT_PLAN_TOML};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use quick_xml::Writer;
@@ -130,7 +130,7 @@ pub fn initial_unknowns(table: &Table) -> Vec<(usize, Vec<usize>)> {
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output && v.initial == Some(Initial::Calculated))
         .map(|(i, v)| {
-            let deps = if v.access == super::variables::Access::ComputeTime {
+            let deps = if v.binding == Binding::ComputeTime {
                 Vec::new()
             } else {
                 params.clone()
@@ -325,13 +325,13 @@ pub fn documentation_html(table: &Table) -> String {
     h.push_str("<h2>Using the FMU</h2>\n<ul>\n");
     h.push_str(&format!(
         "<li>Control cycles run on the grid <code>startTime + k&middot;dt</code>. <code>fmi2DoStep(t, h)</code> runs every cycle whose grid point lies in <code>(t, t+h]</code> with the inputs held constant over the step; any positive <code>h</code> is accepted (a step shorter than <code>dt</code> may run no cycle). Between cycles the outputs hold the values of the last cycle at or before the communication point. <code>t</code> must equal the FMU time within {}&middot;dt.</li>\n",
-        super::instance::TIME_TOLERANCE
+        TIME_TOLERANCE
     ));
     h.push_str(&format!(
         "<li>Default experiment: start {} s, stop {} s (end of the default plan), step {} s.</li>\n",
         exp.start, exp.stop, exp.step
     ));
-    h.push_str("<li><code>plan</code>: empty = <code>resources/default_plan.toml</code>; otherwise the TOML text itself (when it contains a newline or <code>=</code>) or a path to a plan file (absolute, relative to the working directory, or relative to the FMU's <code>resources/</code>). Setting <code>plan</code> during the simulation replans online; a plan that cannot be read, parsed or accepted is refused with fmi2Error and the old plan keeps running.</li>\n");
+    h.push_str("<li><code>plan</code>: empty = <code>resources/default_plan.toml</code>; a value containing a line break is the TOML text itself; any other value is a path to a plan file (absolute, relative to the working directory, or relative to the FMU's <code>resources/</code>) or a <code>file:</code> URI. Setting <code>plan</code> during the simulation replans online; a plan that cannot be read, parsed or accepted is refused with fmi2Error and the old plan keeps running.</li>\n");
     h.push_str("<li>Parameters are checked at <code>fmi2ExitInitializationMode</code>; a bad value returns fmi2Error with a log message naming the variable, and the instance stays in initialization mode. Tunable parameters set during the run are checked at once and refused (old values kept) when invalid.</li>\n");
     h.push_str("<li>Non-finite inputs make <code>fmi2DoStep</code> return fmi2Error without advancing. Every error is logged through the logger callback (category <code>logStatusError</code>, always delivered).</li>\n");
     h.push_str("<li>FMU state: get/set/free/serialize/deserialize are supported; restoring a state and stepping reproduces the original run bit for bit. <code>computeTime</code> (wall clock) is the only non-deterministic output.</li>\n");

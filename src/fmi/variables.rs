@@ -1,18 +1,36 @@
 //! THE variable table: the single source of truth of the FMU interface.
 //!
-//! Every FMI variable is one [`Variable`] row (name, value reference, type, causality,
-//! variability, initial, start, unit, description and the [`Access`] that the get/set
-//! dispatch of [`super::instance`] matches on). `modelDescription.xml`,
-//! `documentation/index.html` and the GUID are generated from [`Table::get`]; start values
-//! of parameters come from [`Params::default`](crate::generator::params::Params) so that the
-//! core and the FMU cannot disagree.
+//! Every FMI variable (or family of variables: the axes of a vector, the limbs) is ONE
+//! [`Row`] below: name, value reference, unit, the core field it stands for, its binding
+//! (a typed accessor of the parameter/input buffers or of the generator's [`Output`]) and
+//! its description. Everything else follows from the row:
+//!
+//! * type and causality from the kind of [`Binding`]; `initial` from the causality;
+//! * variability: a parameter is `fixed` exactly when the core refuses to change its field
+//!   during a run ([`Params::is_fixed`], the list `Params::validate_change` checks), else
+//!   `tunable`; inputs and Real outputs are `continuous`, other outputs `discrete`;
+//! * start values: the binding read on the start buffers ([`ParamValues::initial`], i.e.
+//!   [`Params::default`], and zero inputs), so the core and the FMU cannot disagree;
+//! * the get/set dispatch of `instance` calls the binding; the core's errors are
+//!   mapped to FMI names through the rows' core fields ([`Table::fmi_name_of_core_field`]).
+//!
+//! `modelDescription.xml`, `documentation/index.html` and the GUID are generated from
+//! [`Table::get`] (`model_description`).
+//!
+//! Names and descriptions are templates filled per element: `{axis}` (x, y, z), `{n}`
+//! (1-based element), `{i}` (0-based element), and in per-limb rows `{limb}` (`leftFoot`),
+//! `{limb_plan}` (`left_foot`) and `{limb_text}` (`left foot`).
 //!
 //! Value references are assigned in blocks (parameters from 1, inputs from 100, outputs
 //! from 200, per-limb outputs from 300 + 50·limb) so that they differ from the 1-based
 //! ModelVariables positions used by `ModelStructure`.
 
-use crate::generator::limb::{Limb, LIMB_COUNT};
+use super::buffers::{Inputs, ParamValues};
+use super::encoding::qp_status_code;
+use super::plan_source;
+use crate::generator::limb::Limb;
 use crate::generator::params::Params;
+use crate::generator::Output;
 use std::sync::OnceLock;
 
 /// FMI base type of a variable.
@@ -131,118 +149,559 @@ impl Start {
     }
 }
 
-/// What a variable is bound to: the get/set dispatch of the instance matches on this.
-/// Axis indices are 0 = x, 1 = y, 2 = z; `Pole` is 0-based (FMI name 1-based).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Access {
-    /// Parameter `mass` \[kg\].
-    Mass,
-    /// Parameter `gravity` \[m/s²\].
-    Gravity,
-    /// Parameter `dt`, the control period ΔT \[s\].
-    Dt,
-    /// Parameter `previewTime` T_p = F·ΔT \[s\].
-    PreviewTime,
-    /// Parameter `shortTermPoles[i+1]`.
-    Pole(u8),
-    /// Parameter `angularMomentumRate.{x,y}` \[N·m\].
-    AngularMomentumRate(u8),
-    /// Parameter `minPendulumHeight` \[m\].
-    MinPendulumHeight,
-    /// Parameter `contactThreshold` \[N\].
-    ContactThreshold,
-    /// Parameter `contactDebounce` \[cycles\].
-    ContactDebounce,
-    /// Parameter `timingMargin` \[s\].
-    TimingMargin,
-    /// Parameter `landingSpeed` \[m/s\].
-    LandingSpeed,
-    /// Parameter `friction`.
-    Friction,
-    /// Parameter `contactSensing`.
-    ContactSensing,
-    /// Parameter `plan` (String).
-    Plan,
-    /// Input: measured force of a limb, axis \[N\].
-    MeasuredForce(Limb, u8),
-    /// Input: measured moment of a limb, axis \[N·m\].
-    MeasuredMoment(Limb, u8),
-    /// Input: next landing position offset, axis \[m\].
-    LandingOffset(u8),
-    /// Input: current phase duration change \[s\].
-    CurrentDurationChange,
-    /// Input: next phase duration change \[s\].
-    NextDurationChange,
-    /// Input: CoM height offset \[m\].
-    ComHeightOffset,
-    /// Output: CoM position \[m\].
-    Com(u8),
-    /// Output: CoM velocity \[m/s\].
-    ComVel(u8),
-    /// Output: CoM acceleration \[m/s²\].
-    ComAcc(u8),
-    /// Output: generated ZMP of the short-term trajectory \[m\].
-    Zmp(u8),
-    /// Output: planned ZMP \[m\].
-    PlannedZmp(u8),
-    /// Output: feasible ZMP of the QP force distribution \[m\].
-    FeasibleZmp(u8),
-    /// Output: ω per horizontal axis \[1/s\].
-    Omega(u8),
-    /// Output: current phase index.
-    Phase,
-    /// Output: time left in the current phase \[s\].
-    PhaseTimeLeft,
-    /// Output: accumulated timing shift \[s\].
-    TimingShift,
-    /// Output: missed-contact count.
-    MissedContacts,
-    /// Output: QP status of the force distribution.
-    QpStatus,
-    /// Output: wall-clock compute time of the last `fmi2DoStep` \[µs\].
-    ComputeTime,
-    /// Output: reference position of a limb \[m\].
-    LimbPosition(Limb, u8),
-    /// Output: reference velocity of a limb \[m/s\].
-    LimbVelocity(Limb, u8),
-    /// Output: limb in contact according to the (adjusted) plan.
-    InContact(Limb),
-    /// Output: contact detected from the measured wrench.
-    ContactDetected(Limb),
-    /// Output: force distribution ratio of a limb.
-    Ratio(Limb, u8),
-    /// Output: reference force of a limb \[N\].
-    Force(Limb, u8),
-    /// Output: reference moment of a limb \[N·m\].
-    Moment(Limb, u8),
+/// The element of a row family a variable addresses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct At {
+    /// Limb index ([`Limb::index`]; 0 outside per-limb rows).
+    pub limb: usize,
+    /// Element: the axis (0 = x, 1 = y, 2 = z) or the 0-based position in a vector.
+    pub i: usize,
 }
 
-impl Access {
-    /// The field name the core's [`ParamError`](crate::generator::params::ParamError) uses
-    /// for this parameter, if any.
-    pub fn core_field(self) -> Option<&'static str> {
+/// What a variable is bound to; the get/set dispatch only calls these accessors.
+#[derive(Clone, Copy, Debug)]
+pub enum Binding {
+    /// Real parameter: its slot in the parameter buffer.
+    RealParam(fn(&mut ParamValues, At) -> &mut f64),
+    /// Integer parameter: its slot in the parameter buffer.
+    IntegerParam(fn(&mut ParamValues, At) -> &mut i32),
+    /// Boolean parameter that only enters the per-cycle input: set at once, no conversion,
+    /// no rebuild of the generator.
+    StepSwitch(fn(&mut ParamValues, At) -> &mut bool),
+    /// The `plan` String parameter (see [`plan_source`]).
+    Plan,
+    /// Real input: its slot in the input buffer.
+    RealInput(fn(&mut Inputs, At) -> &mut f64),
+    /// Real output of the generator.
+    RealOutput(fn(&Output, At) -> f64),
+    /// Integer output of the generator.
+    IntegerOutput(fn(&Output, At) -> i32),
+    /// Boolean output of the generator.
+    BooleanOutput(fn(&Output, At) -> bool),
+    /// Wall-clock time of the last `fmi2DoStep` (kept by the instance, not the generator).
+    ComputeTime,
+}
+
+impl PartialEq for Binding {
+    fn eq(&self, other: &Self) -> bool {
+        use std::ptr::fn_addr_eq as same;
+        match (*self, *other) {
+            (Binding::RealParam(a), Binding::RealParam(b)) => same(a, b),
+            (Binding::IntegerParam(a), Binding::IntegerParam(b)) => same(a, b),
+            (Binding::StepSwitch(a), Binding::StepSwitch(b)) => same(a, b),
+            (Binding::RealInput(a), Binding::RealInput(b)) => same(a, b),
+            (Binding::RealOutput(a), Binding::RealOutput(b)) => same(a, b),
+            (Binding::IntegerOutput(a), Binding::IntegerOutput(b)) => same(a, b),
+            (Binding::BooleanOutput(a), Binding::BooleanOutput(b)) => same(a, b),
+            (Binding::Plan, Binding::Plan) | (Binding::ComputeTime, Binding::ComputeTime) => true,
+            _ => false,
+        }
+    }
+}
+
+impl Binding {
+    /// The FMI type of a variable with this binding.
+    pub const fn ty(self) -> VarType {
+        match self {
+            Binding::RealParam(_) | Binding::RealInput(_) | Binding::RealOutput(_) | Binding::ComputeTime => {
+                VarType::Real
+            }
+            Binding::IntegerParam(_) | Binding::IntegerOutput(_) => VarType::Integer,
+            Binding::StepSwitch(_) | Binding::BooleanOutput(_) => VarType::Boolean,
+            Binding::Plan => VarType::String,
+        }
+    }
+
+    /// The causality of a variable with this binding.
+    pub const fn causality(self) -> Causality {
+        match self {
+            Binding::RealParam(_) | Binding::IntegerParam(_) | Binding::StepSwitch(_) | Binding::Plan => {
+                Causality::Parameter
+            }
+            Binding::RealInput(_) => Causality::Input,
+            Binding::RealOutput(_)
+            | Binding::IntegerOutput(_)
+            | Binding::BooleanOutput(_)
+            | Binding::ComputeTime => Causality::Output,
+        }
+    }
+
+    /// The start value: the binding read on the start buffers (none for outputs).
+    fn start(self, at: At) -> Option<Start> {
+        let (mut p, mut i) = (ParamValues::initial(), Inputs::default());
         Some(match self {
-            Access::Mass => "mass",
-            Access::Gravity => "gravity",
-            Access::Dt => "dt",
-            Access::PreviewTime => "preview_steps",
-            Access::Pole(0) => "short_term_poles[0]",
-            Access::Pole(1) => "short_term_poles[1]",
-            Access::Pole(2) => "short_term_poles[2]",
-            Access::AngularMomentumRate(0) => "angular_momentum_rate[0]",
-            Access::AngularMomentumRate(1) => "angular_momentum_rate[1]",
-            Access::MinPendulumHeight => "min_pendulum_height",
-            Access::ContactThreshold => "contact_threshold",
-            Access::ContactDebounce => "contact_debounce",
-            Access::TimingMargin => "timing_margin",
-            Access::LandingSpeed => "landing_speed",
-            Access::Friction => "friction",
+            Binding::RealParam(slot) => Start::Real(*slot(&mut p, at)),
+            Binding::IntegerParam(slot) => Start::Integer(*slot(&mut p, at)),
+            Binding::StepSwitch(slot) => Start::Boolean(*slot(&mut p, at)),
+            Binding::Plan => Start::String(plan_source::START.to_string()),
+            Binding::RealInput(slot) => Start::Real(*slot(&mut i, at)),
             _ => return None,
         })
     }
 }
 
-/// One FMI variable.
+/// One row of the table: one variable, or one family of them (see the module doc).
+#[derive(Clone, Copy, Debug)]
+pub struct Row {
+    /// Name template.
+    pub name: &'static str,
+    /// Value reference of the first element (of the first limb in per-limb rows).
+    pub vr: u32,
+    /// Number of elements (x, y, z or 1-based numbers); 1 for a scalar.
+    pub len: usize,
+    /// Unit from [`UNITS`] (Real only).
+    pub unit: Option<&'static str>,
+    /// Template of the core's name of the field (parameters and inputs): the name the
+    /// core's errors use.
+    pub core: Option<&'static str>,
+    /// The binding.
+    pub binding: Binding,
+    /// Description template.
+    pub description: &'static str,
+}
+
+impl Row {
+    const fn new(
+        name: &'static str,
+        vr: u32,
+        unit: Option<&'static str>,
+        core: Option<&'static str>,
+        binding: Binding,
+        description: &'static str,
+    ) -> Row {
+        Row {
+            name,
+            vr,
+            len: 1,
+            unit,
+            core,
+            binding,
+            description,
+        }
+    }
+
+    /// The same row for `len` elements (VR, VR + 1, …).
+    const fn times(self, len: usize) -> Row {
+        Row { len, ..self }
+    }
+
+    /// The same row for the axes x, y, z.
+    const fn xyz(self) -> Row {
+        self.times(3)
+    }
+}
+
+/// A Real parameter bound to the core field `core`.
+const fn param(
+    name: &'static str,
+    vr: u32,
+    unit: Option<&'static str>,
+    core: &'static str,
+    slot: fn(&mut ParamValues, At) -> &mut f64,
+    description: &'static str,
+) -> Row {
+    Row::new(name, vr, unit, Some(core), Binding::RealParam(slot), description)
+}
+
+/// An Integer parameter bound to the core field `core`.
+const fn integer_param(
+    name: &'static str,
+    vr: u32,
+    core: &'static str,
+    slot: fn(&mut ParamValues, At) -> &mut i32,
+    description: &'static str,
+) -> Row {
+    Row::new(
+        name,
+        vr,
+        None,
+        Some(core),
+        Binding::IntegerParam(slot),
+        description,
+    )
+}
+
+/// A Real input bound to the core field `core`.
+const fn input(
+    name: &'static str,
+    vr: u32,
+    unit: &'static str,
+    core: &'static str,
+    slot: fn(&mut Inputs, At) -> &mut f64,
+    description: &'static str,
+) -> Row {
+    Row::new(
+        name,
+        vr,
+        Some(unit),
+        Some(core),
+        Binding::RealInput(slot),
+        description,
+    )
+}
+
+/// A Real output.
+const fn output(
+    name: &'static str,
+    vr: u32,
+    unit: Option<&'static str>,
+    get: fn(&Output, At) -> f64,
+    description: &'static str,
+) -> Row {
+    Row::new(name, vr, unit, None, Binding::RealOutput(get), description)
+}
+
+/// An Integer output.
+const fn integer_output(
+    name: &'static str,
+    vr: u32,
+    get: fn(&Output, At) -> i32,
+    description: &'static str,
+) -> Row {
+    Row::new(name, vr, None, None, Binding::IntegerOutput(get), description)
+}
+
+/// A Boolean output.
+const fn boolean_output(
+    name: &'static str,
+    vr: u32,
+    get: fn(&Output, At) -> bool,
+    description: &'static str,
+) -> Row {
+    Row::new(name, vr, None, None, Binding::BooleanOutput(get), description)
+}
+
+/// A count as an FMI Integer (saturating; the counts never get near `i32::MAX`).
+fn count(n: impl TryInto<i32>) -> i32 {
+    n.try_into().unwrap_or(i32::MAX)
+}
+
+// ---- THE ROWS ----------------------------------------------------------------------------
+
+/// Parameters (VR 1..).
+const PARAMETERS: &[Row] = &[
+    param("mass", 1, Some("kg"), "mass", |p, _| &mut p.mass, "Total robot mass m (fixed)."),
+    param("gravity", 2, Some("m/s2"), "gravity", |p, _| &mut p.gravity, "Gravity g (fixed)."),
+    param(
+        "dt",
+        3,
+        Some("s"),
+        "dt",
+        |p, _| &mut p.dt,
+        "Control period DeltaT of the internal control cycles (fixed); cycles run on the grid startTime + k*dt.",
+    ),
+    param(
+        "previewTime",
+        4,
+        Some("s"),
+        "preview_steps",
+        |p, _| &mut p.preview_time,
+        "Preview time T_p = F*dt of the long-term window (fixed); must be an integer multiple (>= 2) of dt.",
+    ),
+    param(
+        "shortTermPoles[{n}]",
+        5,
+        None,
+        "short_term_poles[{i}]",
+        |p, at| &mut p.short_term_poles[at.i],
+        "Closed-loop eigenvalue {n} of the short-term tracking (eq. 26), inside the unit circle (tunable).",
+    )
+    .times(3),
+    param(
+        "angularMomentumRate.{axis}",
+        8,
+        Some("N.m"),
+        "angular_momentum_rate[{i}]",
+        |p, at| &mut p.angular_momentum_rate[at.i],
+        "Constant angular-momentum-rate term sigma_{axis} of eq. 15 (tunable).",
+    )
+    .times(2),
+    param(
+        "minPendulumHeight",
+        10,
+        Some("m"),
+        "min_pendulum_height",
+        |p, _| &mut p.min_pendulum_height,
+        "Smallest accepted virtual pendulum height (fixed).",
+    ),
+    param(
+        "contactThreshold",
+        11,
+        Some("N"),
+        "contact_threshold",
+        |p, _| &mut p.contact_threshold,
+        "Normal force above which a limb counts as in contact (tunable).",
+    ),
+    integer_param(
+        "contactDebounce",
+        12,
+        "contact_debounce",
+        |p, _| &mut p.contact_debounce,
+        "Consecutive control cycles above contactThreshold before a contact is accepted (tunable).",
+    ),
+    param(
+        "timingMargin",
+        13,
+        Some("s"),
+        "timing_margin",
+        |p, _| &mut p.timing_margin,
+        "Largest shortening or extension of a phase by the contact-timing adjustment (tunable).",
+    ),
+    param(
+        "landingSpeed",
+        14,
+        Some("m/s"),
+        "landing_speed",
+        |p, _| &mut p.landing_speed,
+        "Speed of the swing limb along the surface normal during the acceptable landing time (tunable).",
+    ),
+    param(
+        "friction",
+        15,
+        None,
+        "friction",
+        |p, _| &mut p.friction,
+        "Friction coefficient mu of the friction pyramids (tunable).",
+    ),
+    Row::new(
+        "contactSensing",
+        16,
+        None,
+        None,
+        Binding::StepSwitch(|p, _| &mut p.contact_sensing),
+        "true: detect contacts from the measured wrench inputs; false: ignore them and assume every contact happens as planned (tunable).",
+    ),
+    Row::new(
+        "plan",
+        17,
+        None,
+        None,
+        Binding::Plan,
+        "Contact plan: a path to a plan TOML file or the TOML text itself (text when it contains a newline or '='); empty = resources/default_plan.toml. Setting it between steps replans online; on error the old plan keeps running (tunable).",
+    ),
+];
+
+/// Measured wrench inputs, per limb (VR 100 + 6·limb).
+const MEASURED_WRENCH: &[Row] = &[
+    input(
+        "{limb}.measured.force.{axis}",
+        100,
+        "N",
+        "{limb_plan}.force.{axis}",
+        |u, at| &mut u.force[at.limb][at.i],
+        "Measured contact force of the {limb_text} (world frame), {axis}.",
+    )
+    .xyz(),
+    input(
+        "{limb}.measured.moment.{axis}",
+        103,
+        "N.m",
+        "{limb_plan}.moment.{axis}",
+        |u, at| &mut u.moment[at.limb][at.i],
+        "Measured contact moment of the {limb_text} about its contact position (world frame), {axis}.",
+    )
+    .xyz(),
+];
+
+/// Online modification inputs (VR 124..).
+const MODIFICATION: &[Row] = &[
+    input(
+        "modification.nextLandingOffset.{axis}",
+        124,
+        "m",
+        "next_landing_offset.{axis}",
+        |u, at| &mut u.landing_offset[at.i],
+        "Offset added to the position of the next landing, {axis} (absolute offset from the loaded plan).",
+    )
+    .xyz(),
+    input(
+        "modification.currentDurationChange",
+        127,
+        "s",
+        "current_duration_change",
+        |u, _| &mut u.current_duration_change,
+        "Change of the current phase's duration (clamped to its min/max).",
+    ),
+    input(
+        "modification.nextDurationChange",
+        128,
+        "s",
+        "next_duration_change",
+        |u, _| &mut u.next_duration_change,
+        "Change of the next phase's duration (clamped to its min/max).",
+    ),
+    input(
+        "modification.comHeightOffset",
+        129,
+        "m",
+        "com_height_offset",
+        |u, _| &mut u.com_height_offset,
+        "Offset added to every CoM height waypoint from now on.",
+    ),
+];
+
+/// Outputs (VR 200..).
+const OUTPUTS: &[Row] = &[
+    output("com.{axis}", 200, Some("m"), |o, at| o.com[at.i], "CoM position, {axis}.").xyz(),
+    output("comVel.{axis}", 203, Some("m/s"), |o, at| o.com_vel[at.i], "CoM velocity, {axis}.").xyz(),
+    output("comAcc.{axis}", 206, Some("m/s2"), |o, at| o.com_acc[at.i], "CoM acceleration, {axis}.").xyz(),
+    output(
+        "zmp.{axis}",
+        209,
+        Some("m"),
+        |o, at| o.zmp[at.i],
+        "Generated ZMP of the short-term trajectory (held over the next control cycle), {axis}.",
+    )
+    .xyz(),
+    output(
+        "feasibleZmp.{axis}",
+        230,
+        Some("m"),
+        |o, at| o.feasible_zmp[at.i],
+        "Feasible ZMP realisable by the current contacts (QP force distribution; equals zmp when no QP was needed), {axis}.",
+    )
+    .xyz(),
+    output(
+        "plannedZmp.{axis}",
+        212,
+        Some("m"),
+        |o, at| o.planned_zmp[at.i],
+        "Planned ZMP (representative point of the plan), {axis}.",
+    )
+    .xyz(),
+    output(
+        "omega.{axis}",
+        215,
+        Some("1/s"),
+        |o, at| o.omega[at.i],
+        "Natural frequency omega of the virtual pendulum (eq. 18), {axis} axis.",
+    )
+    .times(2),
+    integer_output("phase", 220, |o, _| count(o.phase), "Current phase index (0-based)."),
+    output(
+        "phaseTimeLeft",
+        221,
+        Some("s"),
+        |o, _| o.phase_time_left,
+        "Time left in the current phase (nominal end after adjustments).",
+    ),
+    output(
+        "timingShift",
+        222,
+        Some("s"),
+        |o, _| o.timing_shift,
+        "Accumulated timing shift of the plan by the contact-timing adjustment (negative: ahead).",
+    ),
+    integer_output(
+        "missedContacts",
+        223,
+        |o, _| count(o.missed_contacts),
+        "Phases that ended at their maximum duration without the expected contact.",
+    ),
+    integer_output(
+        "qpStatus",
+        224,
+        |o, _| qp_status_code(&o.qp_status),
+        "Feasible-ZMP force distribution this cycle: 0 = not needed, 1 = solved, >= 2 = failure (previous solution kept).",
+    ),
+    Row::new(
+        "computeTime",
+        225,
+        Some("us"),
+        None,
+        Binding::ComputeTime,
+        "Wall-clock time spent in the control cycles of the last fmi2DoStep. The only non-deterministic output: excluded from reproducibility guarantees.",
+    ),
+];
+
+/// Outputs per limb (VR 300 + 50·limb).
+const LIMB_OUTPUTS: &[Row] = &[
+    output(
+        "{limb}.position.{axis}",
+        300,
+        Some("m"),
+        |o, at| o.limbs[at.limb].position[at.i],
+        "Reference position of the {limb_text} (contact position in contact, else swing trajectory), {axis}.",
+    )
+    .xyz(),
+    output(
+        "{limb}.velocity.{axis}",
+        303,
+        Some("m/s"),
+        |o, at| o.limbs[at.limb].velocity[at.i],
+        "Reference velocity of the {limb_text}, {axis}.",
+    )
+    .xyz(),
+    boolean_output(
+        "{limb}.inContact",
+        306,
+        |o, at| o.limbs[at.limb].in_contact,
+        "The {limb_text} is in contact according to the (timing-adjusted) plan.",
+    ),
+    boolean_output(
+        "{limb}.contactDetected",
+        307,
+        |o, at| o.limbs[at.limb].contact_detected,
+        "Contact of the {limb_text} detected from the measured wrench (equals inContact without sensing).",
+    ),
+    output(
+        "{limb}.ratio.{axis}",
+        308,
+        None,
+        |o, at| o.limbs[at.limb].ratio[at.i],
+        "Force distribution ratio alpha of the {limb_text} (eq. 12), {axis}.",
+    )
+    .xyz(),
+    output(
+        "{limb}.force.{axis}",
+        311,
+        Some("N"),
+        |o, at| o.limbs[at.limb].wrench.force[at.i],
+        "Reference force of the {limb_text} (eq. 10-12, world frame), {axis}.",
+    )
+    .xyz(),
+    output(
+        "{limb}.moment.{axis}",
+        314,
+        Some("N.m"),
+        |o, at| o.limbs[at.limb].wrench.moment[at.i],
+        "Reference moment of the {limb_text} about its position (world frame), {axis}.",
+    )
+    .xyz(),
+];
+
+/// A block of rows in ModelVariables order.
+#[derive(Clone, Copy, Debug)]
+pub enum Block {
+    /// Rows as they are.
+    Rows(&'static [Row]),
+    /// Rows repeated for every limb (limb-major), value references `vr + stride·limb`.
+    PerLimb {
+        /// VR distance between limbs.
+        stride: u32,
+        /// The rows of one limb.
+        rows: &'static [Row],
+    },
+}
+
+/// The whole interface, in ModelVariables order.
+pub const BLOCKS: &[Block] = &[
+    Block::Rows(PARAMETERS),
+    Block::PerLimb {
+        stride: 6,
+        rows: MEASURED_WRENCH,
+    },
+    Block::Rows(MODIFICATION),
+    Block::Rows(OUTPUTS),
+    Block::PerLimb {
+        stride: 50,
+        rows: LIMB_OUTPUTS,
+    },
+];
+
+// ---- variables, expanded from the rows -------------------------------------------------
+
+/// One FMI variable (one element of a [`Row`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Variable {
     /// Structured ASCII name, e.g. `leftFoot.force.z`.
@@ -264,7 +723,84 @@ pub struct Variable {
     /// Human description.
     pub description: String,
     /// Binding for get/set.
-    pub access: Access,
+    pub binding: Binding,
+    /// The element of the row this variable is (the binding's argument).
+    pub at: At,
+    /// The core's name of the field (parameters and inputs bound to the core).
+    pub core_field: Option<String>,
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// Fill a name or description template (see the module doc).
+fn fill(template: &str, limb: Option<Limb>, i: usize) -> String {
+    let mut s = template
+        .replace("{axis}", AXES.get(i).copied().unwrap_or("?"))
+        .replace("{n}", &(i + 1).to_string())
+        .replace("{i}", &i.to_string());
+    if let Some(l) = limb {
+        s = s
+            .replace("{limb}", l.fmi_name())
+            .replace("{limb_plan}", l.plan_name())
+            .replace("{limb_text}", &l.plan_name().replace('_', " "));
+    }
+    s
+}
+
+impl Row {
+    /// The variables of this row (of one limb in per-limb rows), VR offset `vr_offset`.
+    fn variables(&self, limb: Option<Limb>, vr_offset: u32) -> impl Iterator<Item = Variable> + '_ {
+        (0..self.len).map(move |i| {
+            let at = At {
+                limb: limb.map_or(0, Limb::index),
+                i,
+            };
+            let b = self.binding;
+            let core_field = self.core.map(|c| fill(c, limb, i));
+            let variability = match (b.causality(), b.ty(), &core_field) {
+                (Causality::Parameter, _, Some(f)) if Params::is_fixed(f) => Variability::Fixed,
+                (Causality::Parameter, _, _) => Variability::Tunable,
+                (Causality::Input, _, _) | (Causality::Output, VarType::Real, _) => Variability::Continuous,
+                (Causality::Output, _, _) => Variability::Discrete,
+            };
+            Variable {
+                name: fill(self.name, limb, i),
+                vr: self.vr + vr_offset + i as u32,
+                ty: b.ty(),
+                causality: b.causality(),
+                variability,
+                initial: match b.causality() {
+                    Causality::Parameter => Some(Initial::Exact),
+                    Causality::Input => None,
+                    Causality::Output => Some(Initial::Calculated),
+                },
+                start: b.start(at),
+                unit: self.unit,
+                description: fill(self.description, limb, i),
+                binding: b,
+                at,
+                core_field,
+            }
+        })
+    }
+}
+
+/// Build the variable list of this FMU (in ModelVariables order) from [`BLOCKS`].
+pub fn build_variables() -> Vec<Variable> {
+    let mut vars = Vec::with_capacity(160);
+    for block in BLOCKS {
+        match *block {
+            Block::Rows(rows) => rows.iter().for_each(|r| vars.extend(r.variables(None, 0))),
+            Block::PerLimb { stride, rows } => {
+                for l in Limb::ALL {
+                    let offset = stride * l.index() as u32;
+                    rows.iter()
+                        .for_each(|r| vars.extend(r.variables(Some(l), offset)));
+                }
+            }
+        }
+    }
+    vars
 }
 
 /// A unit: name and SI base-unit exponents (kg, m, s) and factor.
@@ -380,8 +916,6 @@ pub enum TableError {
 pub const MAX_VR: u32 = 4095;
 const NO_VAR: u32 = u32::MAX;
 
-const AXES: [&str; 3] = ["x", "y", "z"];
-
 impl Table {
     /// The table of this FMU (built once per process, immutable).
     pub fn get() -> &'static Table {
@@ -439,28 +973,27 @@ impl Table {
         self.position(vr).map(|i| &self.vars[i])
     }
 
-    /// The variable bound to `access`.
-    pub fn by_access(&self, access: Access) -> Option<&Variable> {
-        self.vars.iter().find(|v| v.access == access)
-    }
-
     /// The variable with FMI name `name`.
     pub fn by_name(&self, name: &str) -> Option<&Variable> {
         self.vars.iter().find(|v| v.name == name)
     }
 
-    /// FMI name of the parameter the core calls `field` (e.g. `short_term_poles[0]` →
-    /// `shortTermPoles[1]`); `field` itself when unknown.
+    /// FMI name of the variable bound to the field the core calls `field` (e.g.
+    /// `short_term_poles[0]` → `shortTermPoles[1]`, `left_foot.force.z` →
+    /// `leftFoot.measured.force.z`); `field` itself when no row binds it.
     pub fn fmi_name_of_core_field<'a>(&'a self, field: &'a str) -> &'a str {
         self.vars
             .iter()
-            .find(|v| v.access.core_field() == Some(field))
+            .find(|v| v.core_field.as_deref() == Some(field))
             .map_or(field, |v| v.name.as_str())
     }
 
-    /// FMI name bound to `access` (`"?"` if unbound, never for the built-in table).
-    pub fn name_of(&self, access: Access) -> &str {
-        self.by_access(access).map_or("?", |v| v.name.as_str())
+    /// FMI name of the `plan` parameter.
+    pub fn plan_name(&self) -> &str {
+        self.vars
+            .iter()
+            .find(|v| v.binding == Binding::Plan)
+            .map_or("plan", |v| v.name.as_str())
     }
 }
 
@@ -488,507 +1021,6 @@ pub fn is_structured_name(name: &str) -> bool {
         })
 }
 
-struct Builder {
-    vars: Vec<Variable>,
-}
-
-impl Builder {
-    #[allow(clippy::too_many_arguments)]
-    fn push(
-        &mut self,
-        name: String,
-        vr: u32,
-        ty: VarType,
-        causality: Causality,
-        variability: Variability,
-        start: Option<Start>,
-        unit: Option<&'static str>,
-        description: String,
-        access: Access,
-    ) {
-        let initial = match causality {
-            Causality::Parameter => Some(Initial::Exact),
-            Causality::Input => None,
-            Causality::Output => Some(Initial::Calculated),
-        };
-        self.vars.push(Variable {
-            name,
-            vr,
-            ty,
-            causality,
-            variability,
-            initial,
-            start,
-            unit,
-            description,
-            access,
-        });
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn real_param(
-        &mut self,
-        name: &str,
-        vr: u32,
-        tunable: bool,
-        start: f64,
-        unit: Option<&'static str>,
-        description: &str,
-        access: Access,
-    ) {
-        let variability = if tunable {
-            Variability::Tunable
-        } else {
-            Variability::Fixed
-        };
-        self.push(
-            name.to_string(),
-            vr,
-            VarType::Real,
-            Causality::Parameter,
-            variability,
-            Some(Start::Real(start)),
-            unit,
-            description.to_string(),
-            access,
-        );
-    }
-
-    fn real_input(&mut self, name: String, vr: u32, unit: &'static str, description: String, access: Access) {
-        self.push(
-            name,
-            vr,
-            VarType::Real,
-            Causality::Input,
-            Variability::Continuous,
-            Some(Start::Real(0.0)),
-            Some(unit),
-            description,
-            access,
-        );
-    }
-
-    fn real_output(
-        &mut self,
-        name: String,
-        vr: u32,
-        unit: Option<&'static str>,
-        description: String,
-        access: Access,
-    ) {
-        self.push(
-            name,
-            vr,
-            VarType::Real,
-            Causality::Output,
-            Variability::Continuous,
-            None,
-            unit,
-            description,
-            access,
-        );
-    }
-
-    fn discrete_output(&mut self, name: String, vr: u32, ty: VarType, description: String, access: Access) {
-        self.push(
-            name,
-            vr,
-            ty,
-            Causality::Output,
-            Variability::Discrete,
-            None,
-            None,
-            description,
-            access,
-        );
-    }
-}
-
-/// Build the variable list of this FMU (in ModelVariables order).
-pub fn build_variables() -> Vec<Variable> {
-    let d = Params::default();
-    let mut b = Builder {
-        vars: Vec::with_capacity(160),
-    };
-
-    // ---- parameters (VR 1..) -------------------------------------------------------
-    b.real_param(
-        "mass",
-        1,
-        false,
-        d.mass,
-        Some("kg"),
-        "Total robot mass m (fixed).",
-        Access::Mass,
-    );
-    b.real_param(
-        "gravity",
-        2,
-        false,
-        d.gravity,
-        Some("m/s2"),
-        "Gravity g (fixed).",
-        Access::Gravity,
-    );
-    b.real_param(
-        "dt",
-        3,
-        false,
-        d.dt,
-        Some("s"),
-        "Control period DeltaT of the internal control cycles (fixed); cycles run on the grid startTime + k*dt.",
-        Access::Dt,
-    );
-    b.real_param(
-        "previewTime",
-        4,
-        false,
-        d.preview_time(),
-        Some("s"),
-        "Preview time T_p = F*dt of the long-term window (fixed); must be an integer multiple (>= 2) of dt.",
-        Access::PreviewTime,
-    );
-    for i in 0..3u8 {
-        b.real_param(
-            &format!("shortTermPoles[{}]", i + 1),
-            5 + u32::from(i),
-            true,
-            d.short_term_poles[usize::from(i)],
-            None,
-            &format!(
-                "Closed-loop eigenvalue {} of the short-term tracking (eq. 26), inside the unit circle (tunable).",
-                i + 1
-            ),
-            Access::Pole(i),
-        );
-    }
-    for a in 0..2u8 {
-        b.real_param(
-            &format!("angularMomentumRate.{}", AXES[usize::from(a)]),
-            8 + u32::from(a),
-            true,
-            d.angular_momentum_rate[usize::from(a)],
-            Some("N.m"),
-            &format!(
-                "Constant angular-momentum-rate term sigma_{} of eq. 15 (tunable).",
-                AXES[usize::from(a)]
-            ),
-            Access::AngularMomentumRate(a),
-        );
-    }
-    b.real_param(
-        "minPendulumHeight",
-        10,
-        false,
-        d.min_pendulum_height,
-        Some("m"),
-        "Smallest accepted virtual pendulum height (fixed).",
-        Access::MinPendulumHeight,
-    );
-    b.real_param(
-        "contactThreshold",
-        11,
-        true,
-        d.contact_threshold,
-        Some("N"),
-        "Normal force above which a limb counts as in contact (tunable).",
-        Access::ContactThreshold,
-    );
-    b.push(
-        "contactDebounce".to_string(),
-        12,
-        VarType::Integer,
-        Causality::Parameter,
-        Variability::Tunable,
-        Some(Start::Integer(
-            i32::try_from(d.contact_debounce).unwrap_or(i32::MAX),
-        )),
-        None,
-        "Consecutive control cycles above contactThreshold before a contact is accepted (tunable)."
-            .to_string(),
-        Access::ContactDebounce,
-    );
-    b.real_param(
-        "timingMargin",
-        13,
-        true,
-        d.timing_margin,
-        Some("s"),
-        "Largest shortening or extension of a phase by the contact-timing adjustment (tunable).",
-        Access::TimingMargin,
-    );
-    b.real_param(
-        "landingSpeed",
-        14,
-        true,
-        d.landing_speed,
-        Some("m/s"),
-        "Speed of the swing limb along the surface normal during the acceptable landing time (tunable).",
-        Access::LandingSpeed,
-    );
-    b.real_param(
-        "friction",
-        15,
-        true,
-        d.friction,
-        None,
-        "Friction coefficient mu of the friction pyramids (tunable).",
-        Access::Friction,
-    );
-    b.push(
-        "contactSensing".to_string(),
-        16,
-        VarType::Boolean,
-        Causality::Parameter,
-        Variability::Tunable,
-        Some(Start::Boolean(true)),
-        None,
-        "true: detect contacts from the measured wrench inputs; false: ignore them and assume every contact happens as planned (tunable).".to_string(),
-        Access::ContactSensing,
-    );
-    b.push(
-        "plan".to_string(),
-        17,
-        VarType::String,
-        Causality::Parameter,
-        Variability::Tunable,
-        Some(Start::String(String::new())),
-        None,
-        "Contact plan: a path to a plan TOML file or the TOML text itself (text when it contains a newline or '='); empty = resources/default_plan.toml. Setting it between steps replans online; on error the old plan keeps running (tunable).".to_string(),
-        Access::Plan,
-    );
-
-    // ---- inputs (VR 100..) ---------------------------------------------------------
-    for l in Limb::ALL {
-        let base = 100 + 6 * l.index() as u32;
-        for a in 0..3u8 {
-            let ax = AXES[usize::from(a)];
-            b.real_input(
-                format!("{}.measured.force.{ax}", l.fmi_name()),
-                base + u32::from(a),
-                "N",
-                format!(
-                    "Measured contact force of the {} (world frame), {ax}.",
-                    l.plan_name().replace('_', " ")
-                ),
-                Access::MeasuredForce(l, a),
-            );
-        }
-        for a in 0..3u8 {
-            let ax = AXES[usize::from(a)];
-            b.real_input(
-                format!("{}.measured.moment.{ax}", l.fmi_name()),
-                base + 3 + u32::from(a),
-                "N.m",
-                format!(
-                    "Measured contact moment of the {} about its contact position (world frame), {ax}.",
-                    l.plan_name().replace('_', " ")
-                ),
-                Access::MeasuredMoment(l, a),
-            );
-        }
-    }
-    let mb = 100 + 6 * LIMB_COUNT as u32;
-    for a in 0..3u8 {
-        let ax = AXES[usize::from(a)];
-        b.real_input(
-            format!("modification.nextLandingOffset.{ax}"),
-            mb + u32::from(a),
-            "m",
-            format!("Offset added to the position of the next landing, {ax} (absolute offset from the loaded plan)."),
-            Access::LandingOffset(a),
-        );
-    }
-    b.real_input(
-        "modification.currentDurationChange".to_string(),
-        mb + 3,
-        "s",
-        "Change of the current phase's duration (clamped to its min/max).".to_string(),
-        Access::CurrentDurationChange,
-    );
-    b.real_input(
-        "modification.nextDurationChange".to_string(),
-        mb + 4,
-        "s",
-        "Change of the next phase's duration (clamped to its min/max).".to_string(),
-        Access::NextDurationChange,
-    );
-    b.real_input(
-        "modification.comHeightOffset".to_string(),
-        mb + 5,
-        "m",
-        "Offset added to every CoM height waypoint from now on.".to_string(),
-        Access::ComHeightOffset,
-    );
-
-    // ---- outputs (VR 200..) --------------------------------------------------------
-    let vec3 =
-        |b: &mut Builder, name: &str, vr: u32, unit: &'static str, what: &str, acc: fn(u8) -> Access| {
-            for a in 0..3u8 {
-                let ax = AXES[usize::from(a)];
-                b.real_output(
-                    format!("{name}.{ax}"),
-                    vr + u32::from(a),
-                    Some(unit),
-                    format!("{what}, {ax}."),
-                    acc(a),
-                );
-            }
-        };
-    vec3(&mut b, "com", 200, "m", "CoM position", Access::Com);
-    vec3(&mut b, "comVel", 203, "m/s", "CoM velocity", Access::ComVel);
-    vec3(&mut b, "comAcc", 206, "m/s2", "CoM acceleration", Access::ComAcc);
-    vec3(
-        &mut b,
-        "zmp",
-        209,
-        "m",
-        "Generated ZMP of the short-term trajectory (held over the next control cycle)",
-        Access::Zmp,
-    );
-    vec3(
-        &mut b,
-        "feasibleZmp",
-        230,
-        "m",
-        "Feasible ZMP realisable by the current contacts (QP force distribution; equals zmp when no QP was needed)",
-        Access::FeasibleZmp,
-    );
-    vec3(
-        &mut b,
-        "plannedZmp",
-        212,
-        "m",
-        "Planned ZMP (representative point of the plan)",
-        Access::PlannedZmp,
-    );
-    for a in 0..2u8 {
-        let ax = AXES[usize::from(a)];
-        b.real_output(
-            format!("omega.{ax}"),
-            215 + u32::from(a),
-            Some("1/s"),
-            format!("Natural frequency omega of the virtual pendulum (eq. 18), {ax} axis."),
-            Access::Omega(a),
-        );
-    }
-    b.discrete_output(
-        "phase".to_string(),
-        220,
-        VarType::Integer,
-        "Current phase index (0-based).".to_string(),
-        Access::Phase,
-    );
-    b.real_output(
-        "phaseTimeLeft".to_string(),
-        221,
-        Some("s"),
-        "Time left in the current phase (nominal end after adjustments).".to_string(),
-        Access::PhaseTimeLeft,
-    );
-    b.real_output(
-        "timingShift".to_string(),
-        222,
-        Some("s"),
-        "Accumulated timing shift of the plan by the contact-timing adjustment (negative: ahead)."
-            .to_string(),
-        Access::TimingShift,
-    );
-    b.discrete_output(
-        "missedContacts".to_string(),
-        223,
-        VarType::Integer,
-        "Phases that ended at their maximum duration without the expected contact.".to_string(),
-        Access::MissedContacts,
-    );
-    b.discrete_output(
-        "qpStatus".to_string(),
-        224,
-        VarType::Integer,
-        "Feasible-ZMP force distribution this cycle: 0 = not needed, 1 = solved, >= 2 = failure (previous solution kept).".to_string(),
-        Access::QpStatus,
-    );
-    b.real_output(
-        "computeTime".to_string(),
-        225,
-        Some("us"),
-        "Wall-clock time spent in the control cycles of the last fmi2DoStep. The only non-deterministic output: excluded from reproducibility guarantees.".to_string(),
-        Access::ComputeTime,
-    );
-    for l in Limb::ALL {
-        let base = 300 + 50 * l.index() as u32;
-        let n = l.fmi_name();
-        let limb = l.plan_name().replace('_', " ");
-        for a in 0..3u8 {
-            let ax = AXES[usize::from(a)];
-            b.real_output(
-                format!("{n}.position.{ax}"),
-                base + u32::from(a),
-                Some("m"),
-                format!("Reference position of the {limb} (contact position in contact, else swing trajectory), {ax}."),
-                Access::LimbPosition(l, a),
-            );
-        }
-        for a in 0..3u8 {
-            let ax = AXES[usize::from(a)];
-            b.real_output(
-                format!("{n}.velocity.{ax}"),
-                base + 3 + u32::from(a),
-                Some("m/s"),
-                format!("Reference velocity of the {limb}, {ax}."),
-                Access::LimbVelocity(l, a),
-            );
-        }
-        b.discrete_output(
-            format!("{n}.inContact"),
-            base + 6,
-            VarType::Boolean,
-            format!("The {limb} is in contact according to the (timing-adjusted) plan."),
-            Access::InContact(l),
-        );
-        b.discrete_output(
-            format!("{n}.contactDetected"),
-            base + 7,
-            VarType::Boolean,
-            format!(
-                "Contact of the {limb} detected from the measured wrench (equals inContact without sensing)."
-            ),
-            Access::ContactDetected(l),
-        );
-        for a in 0..3u8 {
-            let ax = AXES[usize::from(a)];
-            b.real_output(
-                format!("{n}.ratio.{ax}"),
-                base + 8 + u32::from(a),
-                None,
-                format!("Force distribution ratio alpha of the {limb} (eq. 12), {ax}."),
-                Access::Ratio(l, a),
-            );
-        }
-        for a in 0..3u8 {
-            let ax = AXES[usize::from(a)];
-            b.real_output(
-                format!("{n}.force.{ax}"),
-                base + 11 + u32::from(a),
-                Some("N"),
-                format!("Reference force of the {limb} (eq. 10-12, world frame), {ax}."),
-                Access::Force(l, a),
-            );
-        }
-        for a in 0..3u8 {
-            let ax = AXES[usize::from(a)];
-            b.real_output(
-                format!("{n}.moment.{ax}"),
-                base + 14 + u32::from(a),
-                Some("N.m"),
-                format!("Reference moment of the {limb} about its position (world frame), {ax}."),
-                Access::Moment(l, a),
-            );
-        }
-    }
-    b.vars
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1003,7 +1035,7 @@ mod tests {
         assert_eq!(count(Causality::Output), 26 + 4 * 17);
         for v in t.variables() {
             assert_eq!(t.by_vr(v.vr).map(|x| &x.name), Some(&v.name));
-            assert_eq!(t.by_access(v.access).map(|x| x.vr), Some(v.vr), "{}", v.name);
+            assert_eq!(t.by_name(&v.name).map(|x| x.vr), Some(v.vr), "{}", v.name);
         }
     }
 
@@ -1017,6 +1049,173 @@ mod tests {
         assert_eq!(t.fmi_name_of_core_field("preview_steps"), "previewTime");
         assert_eq!(t.fmi_name_of_core_field("mass"), "mass");
         assert_eq!(t.fmi_name_of_core_field("unknown"), "unknown");
+        assert_eq!(
+            t.fmi_name_of_core_field("right_hand.moment.y"),
+            "rightHand.measured.moment.y"
+        );
+        assert_eq!(t.plan_name(), "plan");
+    }
+
+    #[test]
+    fn a_parameter_is_fixed_exactly_when_the_core_refuses_changing_its_field() {
+        let t = Table::get();
+        let base = ParamValues::initial();
+        let core = base.to_params().unwrap();
+        for v in t
+            .variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter)
+        {
+            // A valid change of this parameter alone: does the core refuse it during a run?
+            let mut p = base;
+            match v.binding {
+                Binding::RealParam(slot) => {
+                    let x = slot(&mut p, v.at);
+                    *x = if *x == 0.0 { 0.5 } else { *x * 0.5 };
+                }
+                Binding::IntegerParam(slot) => *slot(&mut p, v.at) += 1,
+                Binding::StepSwitch(_) | Binding::Plan => {
+                    assert_eq!(v.variability, Variability::Tunable, "{}", v.name);
+                    assert!(v.core_field.is_none(), "{} is not a core parameter", v.name);
+                    continue;
+                }
+                other => panic!("{}: {other:?} is not a parameter binding", v.name),
+            }
+            let changed = p.to_params().unwrap();
+            assert_ne!(changed, core, "{}", v.name);
+            let refused = matches!(
+                core.validate_change(&changed),
+                Err(crate::generator::params::ParamError::Fixed { .. })
+            );
+            assert_eq!(v.variability == Variability::Fixed, refused, "{}", v.name);
+            // The description says the same.
+            let says = if refused { "(fixed)" } else { "(tunable)" };
+            assert!(v.description.contains(says), "{}: {}", v.name, v.description);
+        }
+    }
+
+    #[test]
+    fn every_parameter_and_input_has_a_slot_of_its_own() {
+        let t = Table::get();
+        let (mut p, mut u) = (ParamValues::initial(), Inputs::default());
+        // Write 1, 2, 3, … through every binding, then read all back: two variables on
+        // one slot would read the later value.
+        let mut k = 0.0;
+        let mut write = |v: &Variable, p: &mut ParamValues, u: &mut Inputs| {
+            k += 1.0;
+            match v.binding {
+                Binding::RealParam(s) => *s(p, v.at) = k,
+                Binding::IntegerParam(s) => *s(p, v.at) = k as i32,
+                Binding::RealInput(s) => *s(u, v.at) = k,
+                _ => k -= 1.0,
+            }
+        };
+        t.variables().iter().for_each(|v| write(v, &mut p, &mut u));
+        let mut k = 0.0;
+        for v in t.variables() {
+            let got = match v.binding {
+                Binding::RealParam(s) => *s(&mut p, v.at),
+                Binding::IntegerParam(s) => f64::from(*s(&mut p, v.at)),
+                Binding::RealInput(s) => *s(&mut u, v.at),
+                _ => continue,
+            };
+            k += 1.0;
+            assert_eq!(got, k, "{}", v.name);
+        }
+        // Every Real or Integer parameter and every input was visited.
+        let slots = t
+            .variables()
+            .iter()
+            .filter(|v| v.causality != Causality::Output && matches!(v.ty, VarType::Real | VarType::Integer))
+            .count();
+        assert_eq!(k as usize, slots);
+    }
+
+    #[test]
+    fn every_real_output_reads_a_field_of_its_own() {
+        // An output with every Real field distinct: no two rows may read the same one.
+        let mut o = Output::default();
+        let mut k = 0.0;
+        let mut next = || {
+            k += 1.0;
+            k
+        };
+        for v in [
+            &mut o.com,
+            &mut o.com_vel,
+            &mut o.com_acc,
+            &mut o.zmp,
+            &mut o.planned_zmp,
+            &mut o.feasible_zmp,
+        ] {
+            v.iter_mut().for_each(|x| *x = next());
+        }
+        o.omega = [next(), next()];
+        o.phase_time_left = next();
+        o.timing_shift = next();
+        for l in o.limbs.iter_mut() {
+            for v in [
+                &mut l.position,
+                &mut l.velocity,
+                &mut l.ratio,
+                &mut l.wrench.force,
+                &mut l.wrench.moment,
+            ] {
+                v.iter_mut().for_each(|x| *x = next());
+            }
+        }
+        let mut seen = std::collections::HashMap::new();
+        for v in Table::get().variables() {
+            if let Binding::RealOutput(get) = v.binding {
+                let x = get(&o, v.at);
+                assert!(x > 0.0, "{} reads a field left at zero", v.name);
+                if let Some(other) = seen.insert(x.to_bits(), &v.name) {
+                    panic!("{} and {other} read the same field", v.name);
+                }
+            }
+        }
+        // Every Real output but the wall-clock computeTime reads the generator's output.
+        let reals = Table::get()
+            .variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+            .count();
+        assert_eq!(seen.len(), reals - 1);
+        // Spot checks that a name reads the field it says.
+        let read = |name: &str| match Table::get().by_name(name).map(|v| (v.binding, v.at)) {
+            Some((Binding::RealOutput(get), at)) => get(&o, at),
+            other => panic!("{name}: {other:?}"),
+        };
+        assert_eq!(read("com.x"), o.com.x);
+        assert_eq!(read("comVel.z"), o.com_vel.z);
+        assert_eq!(read("feasibleZmp.y"), o.feasible_zmp.y);
+        assert_eq!(read("plannedZmp.x"), o.planned_zmp.x);
+        assert_eq!(read("omega.y"), o.omega[1]);
+        assert_eq!(read("timingShift"), o.timing_shift);
+        assert_eq!(read("leftHand.velocity.y"), o.limbs[2].velocity.y);
+        assert_eq!(read("rightHand.moment.z"), o.limbs[3].wrench.moment.z);
+        assert_eq!(read("rightFoot.ratio.x"), o.limbs[1].ratio.x);
+    }
+
+    #[test]
+    fn start_values_are_the_core_defaults() {
+        let t = Table::get();
+        let d = Params::default();
+        let start = |n: &str| t.by_name(n).and_then(|v| v.start.clone());
+        assert_eq!(start("mass"), Some(Start::Real(d.mass)));
+        assert_eq!(start("previewTime"), Some(Start::Real(d.preview_time())));
+        assert_eq!(
+            start("shortTermPoles[3]"),
+            Some(Start::Real(d.short_term_poles[2]))
+        );
+        assert_eq!(
+            start("contactDebounce"),
+            Some(Start::Integer(d.contact_debounce as i32))
+        );
+        assert_eq!(start("contactSensing"), Some(Start::Boolean(true)));
+        assert_eq!(start("plan"), Some(Start::String(String::new())));
+        assert_eq!(start("leftHand.measured.force.y"), Some(Start::Real(0.0)));
+        assert_eq!(start("com.x"), None);
     }
 
     #[test]

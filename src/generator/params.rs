@@ -14,6 +14,23 @@ pub enum ParamError {
         /// Allowed range or rule.
         message: &'static str,
     },
+    /// A preview time T_p that is not a whole number F of control periods ΔT in
+    /// 2..=100000 ([`Params::preview_steps_for`]).
+    #[error(
+        "preview time {value} s for parameter `{field}` ({periods} control periods of `dt` = {dt} s): {message}"
+    )]
+    PreviewTime {
+        /// Field name (`preview_steps`).
+        field: &'static str,
+        /// Offending preview time \[s\].
+        value: f64,
+        /// Control period ΔT \[s\].
+        dt: f64,
+        /// `value / dt`.
+        periods: f64,
+        /// The rule.
+        message: &'static str,
+    },
     /// A fixed parameter was changed during a run.
     #[error("parameter `{field}` is fixed after initialization (was {old}, got {new})")]
     Fixed {
@@ -78,6 +95,8 @@ impl Default for Params {
     }
 }
 
+const CONTACT_DEBOUNCE_RANGE: &str = "must be in 0..=1000 cycles";
+
 fn check(field: &'static str, value: f64, ok: bool, message: &'static str) -> Result<(), ParamError> {
     if value.is_finite() && ok {
         Ok(())
@@ -90,7 +109,60 @@ fn check(field: &'static str, value: f64, ok: bool, message: &'static str) -> Re
     }
 }
 
+fn check_dt(dt: f64) -> Result<(), ParamError> {
+    check("dt", dt, dt > 0.0 && dt <= 0.1, "must be in (0, 0.1] s")
+}
+
 impl Params {
+    /// Preview steps F of a preview time T_p = F·ΔT \[s\] (how the FMU takes F): `dt` must
+    /// be valid and `preview_time` a whole number of control periods (within 10⁻⁶ of a
+    /// period) in 2..=100000. Errors name `dt` or `preview_steps`.
+    pub fn preview_steps_for(preview_time: f64, dt: f64) -> Result<usize, ParamError> {
+        check_dt(dt)?;
+        let periods = preview_time / dt;
+        let n = periods.round();
+        let whole = periods.is_finite() && (periods - n).abs() <= 1e-6 * n.abs().max(1.0);
+        if !whole || !(2.0..=100_000.0).contains(&n) {
+            return Err(ParamError::PreviewTime {
+                field: "preview_steps",
+                value: preview_time,
+                dt,
+                periods,
+                message: "must be an integer multiple of `dt`, 2 to 100000 control periods",
+            });
+        }
+        Ok(n as usize)
+    }
+
+    /// Contact debounce from a signed cycle count (how the FMU's Integer parameter is
+    /// taken); the range is the one [`Params::validate`] checks.
+    pub fn contact_debounce_for(cycles: i64) -> Result<u32, ParamError> {
+        u32::try_from(cycles).map_err(|_| ParamError::OutOfRange {
+            field: "contact_debounce",
+            value: cycles as f64,
+            message: CONTACT_DEBOUNCE_RANGE,
+        })
+    }
+
+    /// The fields fixed after initialization, with their values: the one list
+    /// [`Params::validate_change`] checks (and the FMU takes its variabilities from).
+    fn fixed(&self) -> [(&'static str, f64); 5] {
+        [
+            ("mass", self.mass),
+            ("gravity", self.gravity),
+            ("dt", self.dt),
+            ("preview_steps", self.preview_steps as f64),
+            ("min_pendulum_height", self.min_pendulum_height),
+        ]
+    }
+
+    /// Whether the field the errors call `field` (an index suffix `[i]` ignored) is fixed
+    /// after initialization, i.e. refused by [`Params::validate_change`] when changed.
+    pub fn is_fixed(field: &str) -> bool {
+        let base = field.split('[').next().unwrap_or(field);
+        Params::default().fixed().iter().any(|(f, _)| *f == base)
+    }
+
     /// Preview time T_p = F·ΔT [s].
     pub fn preview_time(&self) -> f64 {
         self.preview_steps as f64 * self.dt
@@ -100,12 +172,7 @@ impl Params {
     pub fn validate(&self) -> Result<(), ParamError> {
         check("mass", self.mass, self.mass > 0.0, "must be > 0 kg")?;
         check("gravity", self.gravity, self.gravity > 0.0, "must be > 0 m/s²")?;
-        check(
-            "dt",
-            self.dt,
-            self.dt > 0.0 && self.dt <= 0.1,
-            "must be in (0, 0.1] s",
-        )?;
+        check_dt(self.dt)?;
         let f = self.preview_steps as f64;
         check(
             "preview_steps",
@@ -155,7 +222,7 @@ impl Params {
             "contact_debounce",
             db,
             self.contact_debounce <= 1000,
-            "must be in 0..=1000 cycles",
+            CONTACT_DEBOUNCE_RANGE,
         )?;
         check(
             "timing_margin",
@@ -176,26 +243,84 @@ impl Params {
     /// Check a change during a run: `new` must be valid and equal `self` in every fixed field.
     pub fn validate_change(&self, new: &Params) -> Result<(), ParamError> {
         new.validate()?;
-        let fixed: [(&'static str, f64, f64); 5] = [
-            ("mass", self.mass, new.mass),
-            ("gravity", self.gravity, new.gravity),
-            ("dt", self.dt, new.dt),
-            (
-                "preview_steps",
-                self.preview_steps as f64,
-                new.preview_steps as f64,
-            ),
-            (
-                "min_pendulum_height",
-                self.min_pendulum_height,
-                new.min_pendulum_height,
-            ),
-        ];
-        for (field, old, new) in fixed {
+        for ((field, old), (_, new)) in self.fixed().into_iter().zip(new.fixed()) {
             if old.to_bits() != new.to_bits() {
                 return Err(ParamError::Fixed { field, old, new });
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn preview_time_must_be_whole_periods_in_range() {
+        assert_eq!(Params::preview_steps_for(1.6, 0.005), Ok(320));
+        assert_eq!(Params::preview_steps_for(0.01, 0.005), Ok(2));
+        assert_eq!(Params::preview_steps_for(500.0, 0.005), Ok(100_000));
+        for (t, dt) in [
+            (1.6012, 0.005),
+            (0.005, 0.005),
+            (500.005, 0.005),
+            (f64::NAN, 0.005),
+        ] {
+            match Params::preview_steps_for(t, dt) {
+                Err(ParamError::PreviewTime {
+                    field: "preview_steps",
+                    value,
+                    ..
+                }) => assert!(value.to_bits() == t.to_bits()),
+                other => panic!("{t} s / {dt} s: {other:?}"),
+            }
+        }
+        for dt in [0.0, -0.005, 0.2, f64::INFINITY] {
+            assert!(matches!(
+                Params::preview_steps_for(1.6, dt),
+                Err(ParamError::OutOfRange { field: "dt", .. })
+            ));
+        }
+    }
+
+    #[test]
+    fn contact_debounce_from_a_signed_count() {
+        assert_eq!(Params::contact_debounce_for(0), Ok(0));
+        assert_eq!(Params::contact_debounce_for(7), Ok(7));
+        assert!(matches!(
+            Params::contact_debounce_for(-1),
+            Err(ParamError::OutOfRange {
+                field: "contact_debounce",
+                value,
+                ..
+            }) if value == -1.0
+        ));
+    }
+
+    #[test]
+    fn fixed_fields_are_the_ones_validate_change_refuses() {
+        let p = Params::default();
+        let fixed = ["mass", "gravity", "dt", "preview_steps", "min_pendulum_height"];
+        for f in fixed {
+            assert!(Params::is_fixed(f), "{f}");
+        }
+        for f in [
+            "short_term_poles[0]",
+            "friction",
+            "contact_debounce",
+            "timing_margin",
+        ] {
+            assert!(!Params::is_fixed(f), "{f}");
+        }
+        let mut q = p.clone();
+        q.dt = 0.004;
+        assert!(matches!(
+            p.validate_change(&q),
+            Err(ParamError::Fixed { field: "dt", .. })
+        ));
+        let mut q = p.clone();
+        q.friction = 0.5;
+        assert_eq!(p.validate_change(&q), Ok(()));
     }
 }

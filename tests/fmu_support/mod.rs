@@ -13,7 +13,7 @@
 #![allow(dead_code)]
 
 use fmi_sys::fmi2::*;
-use multicontact_com::fmi::variables::{Access, Causality, Table, VarType};
+use multicontact_com::fmi::variables::{Binding, Causality, Table, VarType, Variable};
 use multicontact_com::generator::Output;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
@@ -470,11 +470,7 @@ impl Slave {
     /// Every output (except `computeTime`) as bits, in table order.
     pub fn snapshot(&self) -> Vec<u64> {
         let t = Table::get();
-        let outs: Vec<_> = t
-            .variables()
-            .iter()
-            .filter(|v| is_compared_output(v.access, v.causality))
-            .collect();
+        let outs: Vec<_> = t.variables().iter().filter(|v| is_compared_output(v)).collect();
         let pick = |ty| {
             outs.iter()
                 .filter(|v| v.ty == ty)
@@ -511,8 +507,8 @@ impl Drop for Slave {
     }
 }
 
-fn is_compared_output(a: Access, c: Causality) -> bool {
-    c == Causality::Output && a != Access::ComputeTime
+fn is_compared_output(v: &Variable) -> bool {
+    v.causality == Causality::Output && v.binding != Binding::ComputeTime
 }
 
 /// (measured-wrench input VRs, reference-wrench output VRs), matching order.
@@ -533,61 +529,35 @@ pub fn wrench_vrs() -> (Vec<u32>, Vec<u32>) {
 /// The same outputs as [`Slave::snapshot`], computed from a core [`Output`].
 pub fn core_snapshot(o: &Output) -> Vec<u64> {
     let t = Table::get();
-    let outs: Vec<_> = t
-        .variables()
-        .iter()
-        .filter(|v| is_compared_output(v.access, v.causality))
-        .collect();
-    let real = |a: Access| -> f64 {
-        let i = |k: u8| usize::from(k);
-        match a {
-            Access::Com(k) => o.com[i(k)],
-            Access::ComVel(k) => o.com_vel[i(k)],
-            Access::ComAcc(k) => o.com_acc[i(k)],
-            Access::Zmp(k) => o.zmp[i(k)],
-            Access::PlannedZmp(k) => o.planned_zmp[i(k)],
-            Access::FeasibleZmp(k) => o.feasible_zmp[i(k)],
-            Access::Omega(k) => o.omega[i(k)],
-            Access::PhaseTimeLeft => o.phase_time_left,
-            Access::TimingShift => o.timing_shift,
-            Access::LimbPosition(l, k) => o.limbs[l.index()].position[i(k)],
-            Access::LimbVelocity(l, k) => o.limbs[l.index()].velocity[i(k)],
-            Access::Ratio(l, k) => o.limbs[l.index()].ratio[i(k)],
-            Access::Force(l, k) => o.limbs[l.index()].wrench.force[i(k)],
-            Access::Moment(l, k) => o.limbs[l.index()].wrench.moment[i(k)],
-            other => panic!("not a real output: {other:?}"),
-        }
+    let outs: Vec<_> = t.variables().iter().filter(|v| is_compared_output(v)).collect();
+    // Through the rows' own accessors (the golden test pins what they read).
+    let real = |v: &Variable| match v.binding {
+        Binding::RealOutput(get) => get(o, v.at),
+        other => panic!("not a real output: {other:?}"),
     };
-    let int = |a: Access| -> i32 {
-        match a {
-            Access::Phase => o.phase as i32,
-            Access::MissedContacts => o.missed_contacts as i32,
-            Access::QpStatus => multicontact_com::fmi::qp_status_code(&o.qp_status),
-            other => panic!("not an integer output: {other:?}"),
-        }
+    let int = |v: &Variable| match v.binding {
+        Binding::IntegerOutput(get) => get(o, v.at),
+        other => panic!("not an integer output: {other:?}"),
     };
-    let boolean = |a: Access| -> bool {
-        match a {
-            Access::InContact(l) => o.limbs[l.index()].in_contact,
-            Access::ContactDetected(l) => o.limbs[l.index()].contact_detected,
-            other => panic!("not a boolean output: {other:?}"),
-        }
+    let boolean = |v: &Variable| match v.binding {
+        Binding::BooleanOutput(get) => get(o, v.at),
+        other => panic!("not a boolean output: {other:?}"),
     };
     let mut out = Vec::with_capacity(outs.len());
     out.extend(
         outs.iter()
             .filter(|v| v.ty == VarType::Real)
-            .map(|v| real(v.access).to_bits()),
+            .map(|v| real(v).to_bits()),
     );
     out.extend(
         outs.iter()
             .filter(|v| v.ty == VarType::Integer)
-            .map(|v| int(v.access) as u32 as u64),
+            .map(|v| int(v) as u32 as u64),
     );
     out.extend(
         outs.iter()
             .filter(|v| v.ty == VarType::Boolean)
-            .map(|v| u64::from(boolean(v.access))),
+            .map(|v| u64::from(boolean(v))),
     );
     out
 }

@@ -1,0 +1,171 @@
+//! The parameter and input buffers of an instance, in FMI units: what `fmi2Set*` writes
+//! (through the variable rows' bindings, `variables`) and what the generator is
+//! built and stepped from. Both are part of every FMU state (field order = serialized
+//! layout). Nothing is validated here: [`ParamValues::to_params`] converts with the core's
+//! own conversions and [`Params::validate`]; the core's `Generator::step` checks the inputs.
+
+use crate::generator::limb::LIMB_COUNT;
+use crate::generator::params::{ParamError, Params};
+use crate::generator::wrench::Wrench;
+use crate::generator::{Modification, StepInput};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// Parameters in FMI units, as buffered between `fmi2Set*` and the generator.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParamValues {
+    /// `mass` \[kg\].
+    pub mass: f64,
+    /// `gravity` \[m/s²\].
+    pub gravity: f64,
+    /// `dt` \[s\].
+    pub dt: f64,
+    /// `previewTime` \[s\].
+    pub preview_time: f64,
+    /// `shortTermPoles[1..3]`.
+    pub short_term_poles: [f64; 3],
+    /// `angularMomentumRate.{x,y}` \[N·m\].
+    pub angular_momentum_rate: [f64; 2],
+    /// `minPendulumHeight` \[m\].
+    pub min_pendulum_height: f64,
+    /// `contactThreshold` \[N\].
+    pub contact_threshold: f64,
+    /// `contactDebounce` \[cycles\].
+    pub contact_debounce: i32,
+    /// `timingMargin` \[s\].
+    pub timing_margin: f64,
+    /// `landingSpeed` \[m/s\].
+    pub landing_speed: f64,
+    /// `friction`.
+    pub friction: f64,
+    /// `contactSensing`.
+    pub contact_sensing: bool,
+}
+
+impl ParamValues {
+    /// The start values: the core's [`Params::default`], contacts sensed.
+    pub fn initial() -> ParamValues {
+        ParamValues::from_params(&Params::default(), true)
+    }
+
+    /// The core's parameters in FMI units.
+    pub fn from_params(p: &Params, contact_sensing: bool) -> ParamValues {
+        ParamValues {
+            mass: p.mass,
+            gravity: p.gravity,
+            dt: p.dt,
+            preview_time: p.preview_time(),
+            short_term_poles: p.short_term_poles,
+            angular_momentum_rate: p.angular_momentum_rate,
+            min_pendulum_height: p.min_pendulum_height,
+            contact_threshold: p.contact_threshold,
+            contact_debounce: i32::try_from(p.contact_debounce).unwrap_or(i32::MAX),
+            timing_margin: p.timing_margin,
+            landing_speed: p.landing_speed,
+            friction: p.friction,
+            contact_sensing,
+        }
+    }
+
+    /// The core's [`Params`], converted and validated by the core; the error names the
+    /// core's field.
+    pub fn to_params(&self) -> Result<Params, ParamError> {
+        let p = Params {
+            mass: self.mass,
+            gravity: self.gravity,
+            dt: self.dt,
+            preview_steps: Params::preview_steps_for(self.preview_time, self.dt)?,
+            short_term_poles: self.short_term_poles,
+            angular_momentum_rate: self.angular_momentum_rate,
+            min_pendulum_height: self.min_pendulum_height,
+            contact_threshold: self.contact_threshold,
+            contact_debounce: Params::contact_debounce_for(i64::from(self.contact_debounce))?,
+            timing_margin: self.timing_margin,
+            landing_speed: self.landing_speed,
+            friction: self.friction,
+        };
+        p.validate()?;
+        Ok(p)
+    }
+}
+
+/// Inputs in FMI units (held constant over a communication step).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    /// Measured force per limb \[N\].
+    pub force: [[f64; 3]; LIMB_COUNT],
+    /// Measured moment per limb \[N·m\].
+    pub moment: [[f64; 3]; LIMB_COUNT],
+    /// `modification.nextLandingOffset` \[m\].
+    pub landing_offset: [f64; 3],
+    /// `modification.currentDurationChange` \[s\].
+    pub current_duration_change: f64,
+    /// `modification.nextDurationChange` \[s\].
+    pub next_duration_change: f64,
+    /// `modification.comHeightOffset` \[m\].
+    pub com_height_offset: f64,
+}
+
+impl Inputs {
+    /// The core's per-cycle input.
+    pub fn step_input(&self, contact_sensing: bool) -> StepInput {
+        let mut wrench = [Wrench::default(); LIMB_COUNT];
+        for (i, w) in wrench.iter_mut().enumerate() {
+            w.force = Vector3::from(self.force[i]);
+            w.moment = Vector3::from(self.moment[i]);
+        }
+        StepInput {
+            wrench,
+            contact_sensing,
+            modification: Modification {
+                next_landing_offset: Vector3::from(self.landing_offset),
+                current_duration_change: self.current_duration_change,
+                next_duration_change: self.next_duration_change,
+                com_height_offset: self.com_height_offset,
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_defaults_convert_back_to_the_core_defaults() {
+        let v = ParamValues::initial();
+        assert!(v.contact_sensing);
+        assert_eq!(v.to_params(), Ok(Params::default()));
+    }
+
+    #[test]
+    fn conversion_errors_are_the_cores() {
+        let mut v = ParamValues::initial();
+        v.preview_time = 0.0051;
+        assert!(matches!(
+            v.to_params(),
+            Err(ParamError::PreviewTime {
+                field: "preview_steps",
+                ..
+            })
+        ));
+        let mut v = ParamValues::initial();
+        v.contact_debounce = -1;
+        assert!(matches!(
+            v.to_params(),
+            Err(ParamError::OutOfRange {
+                field: "contact_debounce",
+                ..
+            })
+        ));
+        let mut v = ParamValues::initial();
+        v.short_term_poles[2] = 2.0;
+        assert!(matches!(
+            v.to_params(),
+            Err(ParamError::OutOfRange {
+                field: "short_term_poles[2]",
+                ..
+            })
+        ));
+    }
+}

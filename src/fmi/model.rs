@@ -1,0 +1,103 @@
+//! The model side of an instance: everything an FMU state holds, and the FMU state itself.
+//! The field order of [`Model`] is the serialized layout ([`super::snapshot`]).
+
+use super::buffers::{Inputs, ParamValues};
+use super::plan_source;
+use super::state::State;
+use crate::generator::Generator;
+use serde::{Deserialize, Serialize};
+
+const STATE_MAGIC: u64 = 0x4d43_436f_4d53_7461; // "MCCoMSta"
+
+/// Everything an FMU state contains (the whole model side of an instance).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Model {
+    /// Call-sequence state.
+    pub(super) state: State,
+    /// Parameters as set (FMI units).
+    pub(super) params: ParamValues,
+    /// Value of the `plan` parameter.
+    pub(super) plan: String,
+    /// Inputs as set (FMI units).
+    pub(super) inputs: Inputs,
+    /// `startTime` of `fmi2SetupExperiment`.
+    pub(super) start_time: f64,
+    /// `stopTime` of `fmi2SetupExperiment`.
+    pub(super) stop_time: Option<f64>,
+    /// Instance (communication) time.
+    pub(super) time: f64,
+    /// Control cycles done since initialization.
+    pub(super) cycle: u64,
+    /// The generator (built at `fmi2ExitInitializationMode`, or earlier for outputs).
+    pub(super) generator: Option<Generator>,
+    /// Parameters or plan changed since `generator` was built (before initialization ends).
+    pub(super) stale: bool,
+    /// `fmi2LastSuccessfulTime`.
+    pub(super) last_successful_time: f64,
+    /// `fmi2Terminated`.
+    pub(super) terminate_requested: bool,
+    /// The `computeTime` output \[µs\].
+    pub(super) compute_time_us: f64,
+}
+
+impl Model {
+    /// A model with every variable at its start value (state Instantiated).
+    pub fn initial() -> Model {
+        Model {
+            state: State::Instantiated,
+            params: ParamValues::initial(),
+            plan: plan_source::START.to_string(),
+            inputs: Inputs::default(),
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            cycle: 0,
+            generator: None,
+            stale: true,
+            last_successful_time: 0.0,
+            terminate_requested: false,
+            compute_time_us: 0.0,
+        }
+    }
+
+    /// The generator, if built.
+    pub fn generator(&self) -> Option<&Generator> {
+        self.generator.as_ref()
+    }
+}
+
+/// An FMU state (`fmi2FMUstate` points to one).
+#[derive(Clone, Debug)]
+pub struct FmuState {
+    magic: u64,
+    model: Model,
+}
+
+impl FmuState {
+    /// A snapshot holding `model`.
+    pub fn new(model: Model) -> FmuState {
+        FmuState {
+            magic: STATE_MAGIC,
+            model,
+        }
+    }
+
+    /// `Err` (the log message) unless this is an FMU state of this FMU.
+    pub fn check(&self) -> Result<(), String> {
+        if self.magic == STATE_MAGIC {
+            Ok(())
+        } else {
+            Err("argument `FMUstate` is not an FMU state of this FMU".to_string())
+        }
+    }
+
+    /// The snapshot's model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Overwrite the snapshot's model.
+    pub fn set_model(&mut self, model: &Model) {
+        self.model.clone_from(model);
+    }
+}
