@@ -21,6 +21,12 @@
 //! (1-based element), `{i}` (0-based element), and in per-limb rows `{limb}` (`leftFoot`),
 //! `{limb_plan}` (`left_foot`) and `{limb_text}` (`left foot`).
 //!
+//! Adding a tunable Real parameter: the field, its default and its check in the core's
+//! `Params` (`params.rs`); the field in [`ParamValues`] and its two conversions
+//! (`from_params`, `to_params`: the compiler points to both); one `param(…)` row below; then
+//! `cargo run -p fmu-build -- --model-description-only` (new GUID) and a new
+//! [`super::snapshot::VERSION`] (the FMU state layout grows).
+//!
 //! Value references are assigned in blocks (parameters from 1, inputs from 100, outputs
 //! from 200, per-limb outputs from 300 + 50·limb) so that they differ from the 1-based
 //! ModelVariables positions used by `ModelStructure`.
