@@ -176,7 +176,7 @@ fn core_outputs_are_unchanged() {
         let t = g.time();
         if (t - 5.0).abs() < 1e-9 {
             let mut p = g.params().clone();
-            p.angular_momentum_rate = [1.5, -2.0];
+            p.sigma = [1.5, -2.0];
             p.friction = 0.6;
             g.set_params(p).unwrap();
         }

@@ -273,7 +273,7 @@ fn window_stays_equal_to_the_plan_through_stretched_ramps_height_offsets_and_a_r
     let plan = Plan::default_plan();
     let durations: Vec<f64> = plan.phases.iter().map(|p| p.duration).collect();
     let p = Params {
-        angular_momentum_rate: [1.5, -2.0],
+        sigma: [1.5, -2.0],
         ..params()
     };
     let mut s = Scripted::new(plan, p, move |_l, j, t_in| t_in >= durations[j] + 0.15 - 1e-9);
@@ -341,7 +341,7 @@ fn window_stays_equal_to_the_plan_on_stairs_with_per_axis_pendulum_heights() {
     let plan = stairs_plan();
     let durations: Vec<f64> = plan.phases.iter().map(|p| p.duration).collect();
     let p = Params {
-        angular_momentum_rate: [0.5, 1.0],
+        sigma: [0.5, 1.0],
         ..params()
     };
     let mut s = Scripted::new(plan, p, move |_l, j, t_in| t_in >= durations[j] + 0.1 - 1e-9);

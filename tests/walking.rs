@@ -251,12 +251,12 @@ fn quadruped_phases_use_the_40_60_and_20_30_split() {
 }
 
 #[test]
-fn angular_momentum_rate_shifts_the_representative_point_as_eq_17() {
+fn sigma_shifts_the_representative_point_as_eq_17() {
     // u_x = Σα_z p_x − σ_y/(m(g + z̈)), u_y = Σα_z p_y + σ_x/(m(g + z̈)).
     let sigma = [3.0, -5.0];
     let base = Params::default();
     let with = Params {
-        angular_momentum_rate: sigma,
+        sigma: sigma,
         ..Params::default()
     };
     let mut a = Generator::new(base.clone(), Plan::default_plan()).unwrap();

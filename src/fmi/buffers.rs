@@ -25,7 +25,7 @@ pub struct ParamValues {
     /// `shortTermPoles[1..3]`.
     pub short_term_poles: [f64; 3],
     /// `angularMomentumRate.{x,y}` \[N·m\].
-    pub angular_momentum_rate: [f64; 2],
+    pub sigma: [f64; 2],
     /// `minPendulumHeight` \[m\].
     pub min_pendulum_height: f64,
     /// `contactThreshold` \[N\].
@@ -56,7 +56,7 @@ impl ParamValues {
             dt: p.dt,
             preview_time: p.preview_time(),
             short_term_poles: p.short_term_poles,
-            angular_momentum_rate: p.angular_momentum_rate,
+            sigma: p.sigma,
             min_pendulum_height: p.min_pendulum_height,
             contact_threshold: p.contact_threshold,
             contact_debounce: i32::try_from(p.contact_debounce).unwrap_or(i32::MAX),
@@ -76,7 +76,7 @@ impl ParamValues {
             dt: self.dt,
             preview_steps: Params::preview_steps_for(self.preview_time, self.dt)?,
             short_term_poles: self.short_term_poles,
-            angular_momentum_rate: self.angular_momentum_rate,
+            sigma: self.sigma,
             min_pendulum_height: self.min_pendulum_height,
             contact_threshold: self.contact_threshold,
             contact_debounce: Params::contact_debounce_for(i64::from(self.contact_debounce))?,

@@ -417,8 +417,8 @@ const PARAMETERS: &[Row] = &[
         "angularMomentumRate.{axis}",
         8,
         Some("N.m"),
-        "angular_momentum_rate[{i}]",
-        |p, at| &mut p.angular_momentum_rate[at.i],
+        "sigma[{i}]",
+        |p, at| &mut p.sigma[at.i],
         "Constant angular-momentum-rate term sigma_{axis} of eq. 15 (tunable).",
     )
     .times(2),

@@ -298,7 +298,7 @@ impl Generator {
     /// Change tunable parameters. Fixed ones must stay equal; on error nothing changes.
     pub fn set_params(&mut self, params: Params) -> Result<(), ParamError> {
         self.params.validate_change(&params)?;
-        let sigma_changed = params.angular_momentum_rate != self.params.angular_momentum_rate;
+        let sigma_changed = params.sigma != self.params.sigma;
         if params.friction < self.params.friction
             && self
                 .schedule

@@ -46,7 +46,7 @@ pub enum ParamError {
 /// Generator settings. Defaults follow the paper (HRP-2KAI-like robot, §III-D, §IV).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Params {
-    /// Total robot mass m [kg]. Default 65. Fixed.
+    /// Total robot mass m \[kg\], in [1, 1000]. Default 65. Fixed.
     pub mass: f64,
     /// Gravity g [m/s²]. Default 9.8 (the paper's value). Fixed.
     pub gravity: f64,
@@ -57,8 +57,11 @@ pub struct Params {
     /// Closed-loop eigenvalues of the short-term tracking (eq. 26), each in (−1, 1).
     /// Default (0.015, 0.985, 0.985). Tunable.
     pub short_term_poles: [f64; 3],
-    /// Angular-momentum-rate term σ = (σ_x, σ_y) of eq. 15 [N·m], constant. Default 0. Tunable.
-    pub angular_momentum_rate: [f64; 2],
+    /// The moment term σ = (σ_x, σ_y) of eq. 14-16 \[N·m\], constant: σ = −L̇ + the moments of
+    /// the internal forces and the contact moments (eq. 15). It shifts the representative
+    /// point u (eq. 17) by (−σ_y, σ_x)/(m(g + z̈)); the limb wrenches are those of eq. 3 with
+    /// L̇ = 0, so σ is not distributed to them. Default 0. Tunable.
+    pub sigma: [f64; 2],
     /// Smallest virtual pendulum height z_G − Σ α p_z accepted [m]. Default 0.05. Fixed.
     pub min_pendulum_height: f64,
     /// Normal force above which a limb counts as in contact [N]. Default 5 % of m·g shared by
@@ -84,7 +87,7 @@ impl Default for Params {
             dt: 0.005,
             preview_steps: 320,
             short_term_poles: [0.015, 0.985, 0.985],
-            angular_momentum_rate: [0.0, 0.0],
+            sigma: [0.0, 0.0],
             min_pendulum_height: 0.05,
             contact_threshold: 0.05 * 65.0 * 9.8 / 4.0,
             contact_debounce: 2,
@@ -96,6 +99,9 @@ impl Default for Params {
 }
 
 const CONTACT_DEBOUNCE_RANGE: &str = "must be in 0..=1000 cycles";
+
+/// Largest shift of the representative point by σ (eq. 16-17) \[m\]: |σ| ≤ this × m·g.
+pub const MAX_SIGMA_SHIFT: f64 = 0.5;
 
 fn check(field: &'static str, value: f64, ok: bool, message: &'static str) -> Result<(), ParamError> {
     if value.is_finite() && ok {
@@ -168,10 +174,24 @@ impl Params {
         self.preview_steps as f64 * self.dt
     }
 
-    /// Check every parameter (at initialization).
+    /// Check every parameter (at initialization). The ranges (README, parameter table):
+    /// mass [1, 1000] kg, gravity [1, 30] m/s², ΔT (0, 0.1] s, F 2..=100000, poles |λ| < 1,
+    /// |σ| ≤ 0.5 m·m·g, min pendulum height [0.01, 1] m, contact threshold (0, m·g] N,
+    /// debounce 0..=1000 cycles, timing margin [0, 2] s, landing speed [0.01, 2] m/s,
+    /// friction [0.05, 2].
     pub fn validate(&self) -> Result<(), ParamError> {
-        check("mass", self.mass, self.mass > 0.0, "must be > 0 kg")?;
-        check("gravity", self.gravity, self.gravity > 0.0, "must be > 0 m/s²")?;
+        check(
+            "mass",
+            self.mass,
+            (1.0..=1000.0).contains(&self.mass),
+            "must be in [1, 1000] kg",
+        )?;
+        check(
+            "gravity",
+            self.gravity,
+            (1.0..=30.0).contains(&self.gravity),
+            "must be in [1, 30] m/s²",
+        )?;
         check_dt(self.dt)?;
         let f = self.preview_steps as f64;
         check(
@@ -193,29 +213,27 @@ impl Params {
                 "must be inside the unit circle (|λ| < 1)",
             )?;
         }
-        check(
-            "angular_momentum_rate[0]",
-            self.angular_momentum_rate[0],
-            true,
-            "must be finite",
-        )?;
-        check(
-            "angular_momentum_rate[1]",
-            self.angular_momentum_rate[1],
-            true,
-            "must be finite",
-        )?;
+        // σ shifts the representative point by σ/(m(g + z̈)) (eq. 16-17): at most 0.5 m.
+        let sigma_max = MAX_SIGMA_SHIFT * self.mass * self.gravity;
+        for (i, field) in ["sigma[0]", "sigma[1]"].into_iter().enumerate() {
+            check(
+                field,
+                self.sigma[i],
+                self.sigma[i].abs() <= sigma_max,
+                "must be finite with |σ| <= 0.5 m × mass × gravity (a shift of the representative point of at most 0.5 m, eq. 16-17)",
+            )?;
+        }
         check(
             "min_pendulum_height",
             self.min_pendulum_height,
-            self.min_pendulum_height > 0.0,
-            "must be > 0 m",
+            (0.01..=1.0).contains(&self.min_pendulum_height),
+            "must be in [0.01, 1] m",
         )?;
         check(
             "contact_threshold",
             self.contact_threshold,
-            self.contact_threshold > 0.0,
-            "must be > 0 N",
+            self.contact_threshold > 0.0 && self.contact_threshold <= self.mass * self.gravity,
+            "must be > 0 N and at most the robot's weight mass × gravity",
         )?;
         let db = self.contact_debounce as f64;
         check(
@@ -227,16 +245,21 @@ impl Params {
         check(
             "timing_margin",
             self.timing_margin,
-            self.timing_margin >= 0.0,
-            "must be >= 0 s",
+            (0.0..=2.0).contains(&self.timing_margin),
+            "must be in [0, 2] s",
         )?;
         check(
             "landing_speed",
             self.landing_speed,
-            self.landing_speed > 0.0,
-            "must be > 0 m/s",
+            (0.01..=2.0).contains(&self.landing_speed),
+            "must be in [0.01, 2] m/s",
         )?;
-        check("friction", self.friction, self.friction > 0.0, "must be > 0")?;
+        check(
+            "friction",
+            self.friction,
+            (0.05..=2.0).contains(&self.friction),
+            "must be in [0.05, 2]",
+        )?;
         Ok(())
     }
 

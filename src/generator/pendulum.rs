@@ -50,7 +50,7 @@ pub(super) fn pendulum(p: &Params, part: &PlanPart, com_z: &[f64; 3]) -> Result<
     }
     let mut out = NodeDynamics::default();
     let (rep, hz) = (part.rep, part.hz);
-    let sigma = p.angular_momentum_rate;
+    let sigma = p.sigma;
     out.u = if sigma == [0.0; 2] {
         rep
     } else {
