@@ -26,7 +26,10 @@ fn main() {
     if std::env::var_os("CARGO_ZIGBUILD_TARGET").is_some() {
         let dir = std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
         let map = Path::new(&dir).join("fmu-build").join("exports.map");
-        println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={}", map.display());
+        println!(
+            "cargo:rustc-cdylib-link-arg=-Wl,--version-script={}",
+            map.display()
+        );
     } else {
         println!("cargo:rustc-cdylib-link-arg=-Wl,--exclude-libs,ALL");
     }

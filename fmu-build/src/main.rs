@@ -1,8 +1,7 @@
 //! `fmu-build`: packages the generator as an FMI 2.0 Co-Simulation FMU.
 //!
 //! Writes `modelDescription.xml` and `documentation/index.html` from the variable table,
-//! builds the release cdylib (`cargo build --release -p multicontact-com --lib`) unless
-//! `--lib` names one, and zips
+//! builds the release cdylib unless `--lib` names one, and zips
 //!
 //! ```text
 //! modelDescription.xml
@@ -13,6 +12,19 @@
 //!
 //! into `<target dir>/fmu/MultiContactCoM.fmu` (or `--out`), and prints the path of the FMU.
 //! The archive is reproducible (fixed timestamps and permissions).
+//!
+//! The cdylib is built for glibc 2.17, so the FMU loads on every Linux distribution still in
+//! use (Ubuntu 20.04 has glibc 2.31, RHEL 8 2.28; a binary linked on this Debian 12 needs
+//! 2.34): `cargo-zigbuild zigbuild --release -p multicontact-com --lib --target
+//! x86_64-unknown-linux-gnu.2.17`, which links with zig against glibc 2.17's symbol versions
+//! and compiles fmi-sys's C part and its bindgen input with zig's headers, as maturin does for
+//! manylinux wheels. The result lands in `<target dir>/x86_64-unknown-linux-gnu/release/`, one
+//! directory reused by every build (tests, `.ci/test`, `.ci/main-job`), apart from the host's
+//! `<target dir>/release/`, so neither invalidates the other. Finding cargo-zigbuild and zig:
+//! see `zig.rs`; without them fmu-build stops with an error naming the install commands (it
+//! never falls back to a non-portable binary). `--native` builds with the host toolchain
+//! instead (`cargo build --release -p multicontact-com --lib`: needs the build machine's glibc
+//! or newer), for development only.
 
 use multicontact_com::fmi::model_description::{documentation_html, model_description_xml};
 use multicontact_com::fmi::variables::Table;
@@ -22,6 +34,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
+
+// Parts of it are used only by tests/fmu_old_glibc.rs, which includes the file with #[path].
+#[allow(dead_code)]
+mod zig;
 
 const USAGE: &str = "\
 usage: cargo run -p fmu-build --release -- [OPTIONS]
@@ -33,17 +49,27 @@ options:
                               (default: <target dir>/fmu/MultiContactCoM.fmu, target dir =
                               $CARGO_TARGET_DIR or <workspace>/target)
   --lib PATH                  use this shared library instead of building it
-                              (default: cargo build --release -p multicontact-com --lib)
+                              (default: cargo-zigbuild zigbuild --release -p multicontact-com
+                              --lib --target x86_64-unknown-linux-gnu.2.17: glibc 2.17)
+  --native                    build the library with the host toolchain instead (cargo build
+                              --release -p multicontact-com --lib): it then needs this
+                              machine's glibc or newer, so the FMU is NOT portable; for
+                              development without cargo-zigbuild/zig
   --write-model-description   also write modelDescription/modelDescription.xml (the
                               committed copy) in the workspace
   --model-description-only    only write modelDescription/modelDescription.xml, no FMU
   -h, --help                  this text
+
+cargo-zigbuild: $CARGO_ZIGBUILD, else <workspace>/.venv/bin/cargo-zigbuild, else PATH; zig:
+the python beside it (its venv's ziglang) or cargo-zigbuild's own lookup. Install both with
+    python3 -m venv .venv && .venv/bin/pip install -r fmu-build/requirements.txt
 
 The path of the written .fmu is printed on stdout.";
 
 struct Options {
     out: Option<PathBuf>,
     lib: Option<PathBuf>,
+    native: bool,
     write_md: bool,
     md_only: bool,
 }
@@ -52,6 +78,7 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
     let mut o = Options {
         out: None,
         lib: None,
+        native: false,
         write_md: false,
         md_only: false,
     };
@@ -61,10 +88,14 @@ fn parse(args: &[String]) -> Result<Option<Options>, String> {
             "-h" | "--help" => return Ok(None),
             "--out" => o.out = Some(it.next().ok_or("--out needs a path")?.into()),
             "--lib" => o.lib = Some(it.next().ok_or("--lib needs a path")?.into()),
+            "--native" => o.native = true,
             "--write-model-description" => o.write_md = true,
             "--model-description-only" => o.md_only = true,
             other => return Err(format!("unknown argument `{other}`")),
         }
+    }
+    if o.native && o.lib.is_some() {
+        return Err("--native and --lib exclude each other".into());
     }
     Ok(Some(o))
 }
@@ -89,25 +120,77 @@ fn target_dir() -> PathBuf {
     }
 }
 
-/// Build the release cdylib and return its path.
-fn build_library() -> Result<PathBuf, String> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let status = Command::new(&cargo)
-        .args(["build", "--release", "-p", "multicontact-com", "--lib"])
-        .current_dir(workspace_dir())
-        .status()
-        .map_err(|e| format!("cannot run cargo: {e}"))?;
-    if !status.success() {
-        return Err(format!(
-            "cargo build --release -p multicontact-com --lib failed ({status})"
-        ));
+fn run_build(mut cmd: Command, what: &str) -> Result<(), String> {
+    let status = cmd.status().map_err(|e| format!("cannot run {what}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{what} failed ({status})"))
     }
-    let lib = target_dir().join("release").join("libmulticontact_com.so");
+}
+
+fn built(lib: PathBuf) -> Result<PathBuf, String> {
     if lib.is_file() {
         Ok(lib)
     } else {
         Err(format!("built library not found at {}", lib.display()))
     }
+}
+
+/// Build the release cdylib for glibc 2.17 with cargo-zigbuild and return its path.
+fn build_library_portable() -> Result<PathBuf, String> {
+    let ws = workspace_dir();
+    let zig = zig::Zig::find(&ws).map_err(|e| {
+        format!(
+            "cannot build the portable (glibc 2.17) FMU binary: {e}\n\
+             For development only, a binary for this machine's glibc (not portable): \
+             cargo run --release -p fmu-build -- --native"
+        )
+    })?;
+    let mut cmd = zig.command();
+    cmd.arg("zigbuild")
+        .arg("--manifest-path")
+        .arg(ws.join("Cargo.toml"))
+        .args([
+            "--release",
+            "-p",
+            "multicontact-com",
+            "--lib",
+            "--target",
+            zig::ZIG_TARGET,
+        ])
+        // Not the workspace root: zig 0.17 prints its include directories relative to the
+        // working directory when they lie below it (a venv in the workspace), cargo-zigbuild
+        // 0.24 hands them to bindgen as they are, and fmi-sys's build script, which runs in
+        // fmi-sys's own directory, then fails with "'stddef.h' file not found".
+        .current_dir(ws.join("fmu-build"));
+    run_build(
+        cmd,
+        &format!(
+            "{} zigbuild --release -p multicontact-com --lib --target {}",
+            zig.cargo_zigbuild.display(),
+            zig::ZIG_TARGET
+        ),
+    )?;
+    built(
+        target_dir()
+            .join(zig::RUST_TARGET)
+            .join("release")
+            .join("libmulticontact_com.so"),
+    )
+}
+
+/// Build the release cdylib with the host toolchain (`--native`) and return its path.
+fn build_library_native() -> Result<PathBuf, String> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut cmd = Command::new(&cargo);
+    cmd.args(["build", "--release", "-p", "multicontact-com", "--lib"])
+        .current_dir(workspace_dir());
+    run_build(cmd, "cargo build --release -p multicontact-com --lib")?;
+    eprintln!(
+        "fmu-build: --native: the FMU binary is linked against this machine's glibc and does not load on older distributions (without --native it needs only glibc 2.17)"
+    );
+    built(target_dir().join("release").join("libmulticontact_com.so"))
 }
 
 fn write_committed_model_description(xml: &str) -> Result<PathBuf, String> {
@@ -151,7 +234,8 @@ fn run(o: Options) -> Result<(), String> {
     }
     let lib = match o.lib {
         Some(l) => l,
-        None => build_library()?,
+        None if o.native => build_library_native()?,
+        None => build_library_portable()?,
     };
     let so = std::fs::read(&lib).map_err(|e| format!("cannot read {}: {e}", lib.display()))?;
     let plan_path = workspace_dir().join("resources").join("default_plan.toml");
