@@ -13,9 +13,9 @@
 //! into `<target dir>/fmu/MultiContactCoM.fmu` (or `--out`), and prints the path of the FMU.
 //! The archive is reproducible (fixed timestamps and permissions).
 //!
-//! The cdylib is built for glibc 2.17, so the FMU loads on every Linux distribution still in
-//! use (Ubuntu 20.04 has glibc 2.31, RHEL 8 2.28; a binary linked on this Debian 12 needs
-//! 2.34): `cargo-zigbuild zigbuild --release -p multicontact-com --lib --target
+//! The cdylib is built for glibc 2.17, so the FMU also loads on distributions with an older
+//! glibc than the build machine's (Ubuntu 20.04 has 2.31, RHEL 8 2.28; a binary linked on
+//! this Debian 12 needs 2.34): `cargo-zigbuild zigbuild --release -p multicontact-com --lib --target
 //! x86_64-unknown-linux-gnu.2.17`, which links with zig against glibc 2.17's symbol versions
 //! and compiles fmi-sys's C part and its bindgen input with zig's headers, as maturin does for
 //! manylinux wheels. The result lands in `<target dir>/x86_64-unknown-linux-gnu/release/`, one

@@ -90,6 +90,8 @@ impl Zig {
                 }
             }
         };
+        // Absolute: the build runs in another working directory.
+        let cargo_zigbuild = std::path::absolute(&cargo_zigbuild).unwrap_or(cargo_zigbuild);
         let python = if non_empty_env("CARGO_ZIGBUILD_PYTHON_PATH").is_none()
             && non_empty_env("CARGO_ZIGBUILD_ZIG_PATH").is_none()
         {
