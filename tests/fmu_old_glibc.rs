@@ -240,8 +240,7 @@ fn fmu_loads_and_steps_in_the_old_root() {
     let fmu = fmu_support::Fmu::get();
     let fmu_dir = scratch.host.join("fmu");
     copy_dir(&fmu.dir, &fmu_dir);
-    let xml = std::fs::read_to_string(fmu_dir.join("modelDescription.xml")).expect("modelDescription.xml");
-    let guid = fmu_support::guid_of(&xml);
+    let guid = fmu.md.guid.clone();
     let so = format!("{}/fmu/binaries/linux64/MultiContactCoM.so", scratch.inside);
     let resources = format!("file://{}/fmu/resources", scratch.inside);
     let vr = fmu_support::vr("com.x").to_string();
