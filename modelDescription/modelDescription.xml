@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{11b63a68-9234-cbc4-394f-90abcc5b5edf}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{ebb5dff8-4d93-72c6-c10a-b6dbfa7ddc04}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MultiContactCoM" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -327,278 +327,282 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="computeTime" valueReference="225" description="Wall-clock time spent in the control cycles of the last fmi2DoStep. The only non-deterministic output: excluded from reproducibility guarantees." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="computeTime" valueReference="225" description="Wall-clock time spent in the control cycles of the last fmi2DoStep. Non-deterministic (with computeTimeMax the only such outputs): excluded from reproducibility guarantees and from FMU states." causality="output" variability="continuous" initial="calculated">
       <Real unit="us"/>
     </ScalarVariable>
     <!-- index 74 -->
+    <ScalarVariable name="computeTimeMax" valueReference="226" description="Largest computeTime of one fmi2DoStep since instantiation or fmi2Reset (the worst case seen). Non-deterministic; not part of FMU states." causality="output" variability="continuous" initial="calculated">
+      <Real unit="us"/>
+    </ScalarVariable>
+    <!-- index 75 -->
     <ScalarVariable name="leftFoot.position.x" valueReference="300" description="Reference position of the left foot (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 75 -->
+    <!-- index 76 -->
     <ScalarVariable name="leftFoot.position.y" valueReference="301" description="Reference position of the left foot (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 76 -->
+    <!-- index 77 -->
     <ScalarVariable name="leftFoot.position.z" valueReference="302" description="Reference position of the left foot (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 77 -->
+    <!-- index 78 -->
     <ScalarVariable name="leftFoot.velocity.x" valueReference="303" description="Reference velocity of the left foot, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 78 -->
+    <!-- index 79 -->
     <ScalarVariable name="leftFoot.velocity.y" valueReference="304" description="Reference velocity of the left foot, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 79 -->
+    <!-- index 80 -->
     <ScalarVariable name="leftFoot.velocity.z" valueReference="305" description="Reference velocity of the left foot, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 80 -->
+    <!-- index 81 -->
     <ScalarVariable name="leftFoot.inContact" valueReference="306" description="The left foot is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 81 -->
+    <!-- index 82 -->
     <ScalarVariable name="leftFoot.contactDetected" valueReference="307" description="Contact of the left foot detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 82 -->
+    <!-- index 83 -->
     <ScalarVariable name="leftFoot.ratio.x" valueReference="308" description="Force distribution ratio alpha of the left foot (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 83 -->
+    <!-- index 84 -->
     <ScalarVariable name="leftFoot.ratio.y" valueReference="309" description="Force distribution ratio alpha of the left foot (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 84 -->
+    <!-- index 85 -->
     <ScalarVariable name="leftFoot.ratio.z" valueReference="310" description="Force distribution ratio alpha of the left foot (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 85 -->
+    <!-- index 86 -->
     <ScalarVariable name="leftFoot.force.x" valueReference="311" description="Reference force of the left foot (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 86 -->
+    <!-- index 87 -->
     <ScalarVariable name="leftFoot.force.y" valueReference="312" description="Reference force of the left foot (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 87 -->
+    <!-- index 88 -->
     <ScalarVariable name="leftFoot.force.z" valueReference="313" description="Reference force of the left foot (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 88 -->
+    <!-- index 89 -->
     <ScalarVariable name="leftFoot.moment.x" valueReference="314" description="Reference moment of the left foot about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 89 -->
+    <!-- index 90 -->
     <ScalarVariable name="leftFoot.moment.y" valueReference="315" description="Reference moment of the left foot about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 90 -->
+    <!-- index 91 -->
     <ScalarVariable name="leftFoot.moment.z" valueReference="316" description="Reference moment of the left foot about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 91 -->
+    <!-- index 92 -->
     <ScalarVariable name="rightFoot.position.x" valueReference="350" description="Reference position of the right foot (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 92 -->
+    <!-- index 93 -->
     <ScalarVariable name="rightFoot.position.y" valueReference="351" description="Reference position of the right foot (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 93 -->
+    <!-- index 94 -->
     <ScalarVariable name="rightFoot.position.z" valueReference="352" description="Reference position of the right foot (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 94 -->
+    <!-- index 95 -->
     <ScalarVariable name="rightFoot.velocity.x" valueReference="353" description="Reference velocity of the right foot, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 95 -->
+    <!-- index 96 -->
     <ScalarVariable name="rightFoot.velocity.y" valueReference="354" description="Reference velocity of the right foot, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 96 -->
+    <!-- index 97 -->
     <ScalarVariable name="rightFoot.velocity.z" valueReference="355" description="Reference velocity of the right foot, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 97 -->
+    <!-- index 98 -->
     <ScalarVariable name="rightFoot.inContact" valueReference="356" description="The right foot is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 98 -->
+    <!-- index 99 -->
     <ScalarVariable name="rightFoot.contactDetected" valueReference="357" description="Contact of the right foot detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 99 -->
+    <!-- index 100 -->
     <ScalarVariable name="rightFoot.ratio.x" valueReference="358" description="Force distribution ratio alpha of the right foot (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 100 -->
+    <!-- index 101 -->
     <ScalarVariable name="rightFoot.ratio.y" valueReference="359" description="Force distribution ratio alpha of the right foot (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 101 -->
+    <!-- index 102 -->
     <ScalarVariable name="rightFoot.ratio.z" valueReference="360" description="Force distribution ratio alpha of the right foot (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 102 -->
+    <!-- index 103 -->
     <ScalarVariable name="rightFoot.force.x" valueReference="361" description="Reference force of the right foot (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 103 -->
+    <!-- index 104 -->
     <ScalarVariable name="rightFoot.force.y" valueReference="362" description="Reference force of the right foot (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 104 -->
+    <!-- index 105 -->
     <ScalarVariable name="rightFoot.force.z" valueReference="363" description="Reference force of the right foot (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 105 -->
+    <!-- index 106 -->
     <ScalarVariable name="rightFoot.moment.x" valueReference="364" description="Reference moment of the right foot about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 106 -->
+    <!-- index 107 -->
     <ScalarVariable name="rightFoot.moment.y" valueReference="365" description="Reference moment of the right foot about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 107 -->
+    <!-- index 108 -->
     <ScalarVariable name="rightFoot.moment.z" valueReference="366" description="Reference moment of the right foot about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 108 -->
+    <!-- index 109 -->
     <ScalarVariable name="leftHand.position.x" valueReference="400" description="Reference position of the left hand (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 109 -->
+    <!-- index 110 -->
     <ScalarVariable name="leftHand.position.y" valueReference="401" description="Reference position of the left hand (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 110 -->
+    <!-- index 111 -->
     <ScalarVariable name="leftHand.position.z" valueReference="402" description="Reference position of the left hand (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 111 -->
+    <!-- index 112 -->
     <ScalarVariable name="leftHand.velocity.x" valueReference="403" description="Reference velocity of the left hand, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 112 -->
+    <!-- index 113 -->
     <ScalarVariable name="leftHand.velocity.y" valueReference="404" description="Reference velocity of the left hand, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 113 -->
+    <!-- index 114 -->
     <ScalarVariable name="leftHand.velocity.z" valueReference="405" description="Reference velocity of the left hand, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 114 -->
+    <!-- index 115 -->
     <ScalarVariable name="leftHand.inContact" valueReference="406" description="The left hand is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 115 -->
+    <!-- index 116 -->
     <ScalarVariable name="leftHand.contactDetected" valueReference="407" description="Contact of the left hand detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 116 -->
+    <!-- index 117 -->
     <ScalarVariable name="leftHand.ratio.x" valueReference="408" description="Force distribution ratio alpha of the left hand (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 117 -->
+    <!-- index 118 -->
     <ScalarVariable name="leftHand.ratio.y" valueReference="409" description="Force distribution ratio alpha of the left hand (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 118 -->
+    <!-- index 119 -->
     <ScalarVariable name="leftHand.ratio.z" valueReference="410" description="Force distribution ratio alpha of the left hand (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 119 -->
+    <!-- index 120 -->
     <ScalarVariable name="leftHand.force.x" valueReference="411" description="Reference force of the left hand (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 120 -->
+    <!-- index 121 -->
     <ScalarVariable name="leftHand.force.y" valueReference="412" description="Reference force of the left hand (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 121 -->
+    <!-- index 122 -->
     <ScalarVariable name="leftHand.force.z" valueReference="413" description="Reference force of the left hand (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 122 -->
+    <!-- index 123 -->
     <ScalarVariable name="leftHand.moment.x" valueReference="414" description="Reference moment of the left hand about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 123 -->
+    <!-- index 124 -->
     <ScalarVariable name="leftHand.moment.y" valueReference="415" description="Reference moment of the left hand about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 124 -->
+    <!-- index 125 -->
     <ScalarVariable name="leftHand.moment.z" valueReference="416" description="Reference moment of the left hand about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 125 -->
+    <!-- index 126 -->
     <ScalarVariable name="rightHand.position.x" valueReference="450" description="Reference position of the right hand (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 126 -->
+    <!-- index 127 -->
     <ScalarVariable name="rightHand.position.y" valueReference="451" description="Reference position of the right hand (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 127 -->
+    <!-- index 128 -->
     <ScalarVariable name="rightHand.position.z" valueReference="452" description="Reference position of the right hand (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 128 -->
+    <!-- index 129 -->
     <ScalarVariable name="rightHand.velocity.x" valueReference="453" description="Reference velocity of the right hand, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 129 -->
+    <!-- index 130 -->
     <ScalarVariable name="rightHand.velocity.y" valueReference="454" description="Reference velocity of the right hand, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 130 -->
+    <!-- index 131 -->
     <ScalarVariable name="rightHand.velocity.z" valueReference="455" description="Reference velocity of the right hand, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 131 -->
+    <!-- index 132 -->
     <ScalarVariable name="rightHand.inContact" valueReference="456" description="The right hand is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 132 -->
+    <!-- index 133 -->
     <ScalarVariable name="rightHand.contactDetected" valueReference="457" description="Contact of the right hand detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 133 -->
+    <!-- index 134 -->
     <ScalarVariable name="rightHand.ratio.x" valueReference="458" description="Force distribution ratio alpha of the right hand (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 134 -->
+    <!-- index 135 -->
     <ScalarVariable name="rightHand.ratio.y" valueReference="459" description="Force distribution ratio alpha of the right hand (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 135 -->
+    <!-- index 136 -->
     <ScalarVariable name="rightHand.ratio.z" valueReference="460" description="Force distribution ratio alpha of the right hand (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 136 -->
+    <!-- index 137 -->
     <ScalarVariable name="rightHand.force.x" valueReference="461" description="Reference force of the right hand (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 137 -->
+    <!-- index 138 -->
     <ScalarVariable name="rightHand.force.y" valueReference="462" description="Reference force of the right hand (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 138 -->
+    <!-- index 139 -->
     <ScalarVariable name="rightHand.force.z" valueReference="463" description="Reference force of the right hand (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 139 -->
+    <!-- index 140 -->
     <ScalarVariable name="rightHand.moment.x" valueReference="464" description="Reference moment of the right hand about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 140 -->
+    <!-- index 141 -->
     <ScalarVariable name="rightHand.moment.y" valueReference="465" description="Reference moment of the right hand about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 141 -->
+    <!-- index 142 -->
     <ScalarVariable name="rightHand.moment.z" valueReference="466" description="Reference moment of the right hand about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
@@ -699,6 +703,7 @@
       <Unknown index="139" dependencies=""/>
       <Unknown index="140" dependencies=""/>
       <Unknown index="141" dependencies=""/>
+      <Unknown index="142" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
@@ -727,7 +732,7 @@
       <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
       <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
       <Unknown index="73" dependencies=""/>
-      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="74" dependencies=""/>
       <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
       <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
       <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
@@ -795,6 +800,7 @@
       <Unknown index="139" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
       <Unknown index="140" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
       <Unknown index="141" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="142" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

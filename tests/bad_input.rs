@@ -64,24 +64,6 @@ fn infinite_moment_names_the_limb() {
 }
 
 #[test]
-fn pulling_normal_force_names_the_limb() {
-    let mut bad = StepInput {
-        contact_sensing: true,
-        ..StepInput::default()
-    };
-    bad.wrench[1].force.z = -100.0;
-    refused(bad, |e| {
-        matches!(
-            e,
-            StepError::NegativeNormal {
-                limb: "right_foot",
-                ..
-            }
-        ) && e.to_string().contains("right_foot")
-    });
-}
-
-#[test]
 fn small_negative_noise_within_the_threshold_is_accepted() {
     let mut g = walking();
     let mut input = StepInput {

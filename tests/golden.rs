@@ -239,10 +239,9 @@ fn fmu_state_at_5_s_is_unchanged() {
         assert_eq!(s.get_state(&mut st), fmu_support::OK);
         let bytes = s.serialize(st);
         s.free_state(&mut st);
-        // The frame's CRC covers the wall-clock compute time (the payload's last 8 bytes,
-        // the last field of the model): both are left out.
+        // Every byte (no wall-clock time is part of a state since format version 3).
         let mut h = Fnv::new();
-        for b in &bytes[4..bytes.len() - 8] {
+        for b in &bytes {
             h.word(u64::from(*b));
         }
         writeln!(text, "{name} {} {:016x}", bytes.len(), h.0).unwrap();

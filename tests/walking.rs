@@ -256,7 +256,7 @@ fn sigma_shifts_the_representative_point_as_eq_17() {
     let sigma = [3.0, -5.0];
     let base = Params::default();
     let with = Params {
-        sigma: sigma,
+        sigma,
         ..Params::default()
     };
     let mut a = Generator::new(base.clone(), Plan::default_plan()).unwrap();

@@ -63,7 +63,7 @@ impl Io {
 }
 
 /// Outputs not recorded: wall-clock measurements are not reproducible.
-const NOT_RECORDED: [&str; 1] = ["computeTime"];
+const NOT_RECORDED: [&str; 2] = ["computeTime", "computeTimeMax"];
 
 /// The exchange buffers of every instance and the CSV header (`time`, then per instance
 /// its recorded outputs by type: Real, Integer, Boolean).

@@ -32,7 +32,8 @@
 
 use super::args::{Arg, ArgError, InstantiateArgs, StatusOut};
 use super::buffers::{Inputs, ParamValues};
-use super::constants::{GRID_TOLERANCE, MAX_CYCLES_PER_STEP, TIME_TOLERANCE};
+use super::constants::{GRID_TOLERANCE, MAX_COMMUNICATION_STEP, MAX_CYCLES_PER_STEP, TIME_TOLERANCE};
+use super::diagnostics::{Diagnostics, Warnings};
 use super::errors;
 use super::logger::{Category, Logger, Status};
 use super::model::{FmuState, Model};
@@ -60,6 +61,10 @@ pub struct Instance {
     table: &'static Table,
     model: Model,
     strings: Vec<CString>,
+    /// Wall-clock compute times: the instance's own, never part of an FMU state.
+    diagnostics: Diagnostics,
+    /// What has been warned about (each warning is logged once per occasion).
+    warnings: Warnings,
 }
 
 impl fmt::Debug for Instance {
@@ -132,6 +137,8 @@ impl Instance {
             table,
             model: Model::initial(),
             strings: Vec::new(),
+            diagnostics: Diagnostics::default(),
+            warnings: Warnings::default(),
         };
         inst.logger
             .event(|| format!("fmi2Instantiate: instance `{}` created (GUID {guid})", inst.name));
@@ -310,6 +317,8 @@ impl Instance {
     /// `fmi2Reset`: every variable back to its start value, state Instantiated.
     pub fn reset(&mut self) -> Status {
         self.model = Model::initial();
+        self.diagnostics = Diagnostics::default();
+        self.warnings = Warnings::default();
         self.logger
             .event(|| "fmi2Reset: back to state Instantiated".to_string());
         Status::Ok
@@ -387,7 +396,7 @@ impl Instance {
             params: self.model.params,
             inputs: self.model.inputs,
             output: self.output(),
-            compute_time_us: self.model.compute_time_us,
+            diagnostics: self.diagnostics,
         };
         for (r, out) in vr.iter().zip(values.iter_mut()) {
             if let Some(v) = self.table.by_vr(*r) {
@@ -404,7 +413,8 @@ impl Instance {
                 Binding::RealParam(slot) => *slot(&mut r.params, v.at),
                 Binding::RealInput(slot) => *slot(&mut r.inputs, v.at),
                 Binding::RealOutput(get) => r.output.map_or(0.0, |o| get(o, v.at)),
-                Binding::ComputeTime => r.compute_time_us,
+                Binding::ComputeTime => r.diagnostics.last_us,
+                Binding::ComputeTimeMax => r.diagnostics.max_us,
                 // resolve_get checked the type.
                 _ => 0.0,
             }
@@ -640,17 +650,19 @@ impl Instance {
         let call = Call::DoStep;
         let m = &self.model;
         let dt = m.params.dt;
-        if !h.is_finite() || h <= 0.0 {
+        if !h.is_finite() || h <= 0.0 || h > MAX_COMMUNICATION_STEP {
             return self.fail(
                 call,
-                format!("communicationStepSize = {h} must be finite and > 0"),
+                format!(
+                    "communicationStepSize = {h:?} s must be finite, > 0 and at most {MAX_COMMUNICATION_STEP:?} s (one hour)"
+                ),
             );
         }
         if !t.is_finite() || (t - m.time).abs() > TIME_TOLERANCE * dt {
             return self.fail(
                 call,
                 format!(
-                    "currentCommunicationPoint = {t} s does not match the FMU time {} s (tolerance {} s)",
+                    "currentCommunicationPoint = {t:?} s does not match the FMU time {:?} s (tolerance {:?} s)",
                     m.time,
                     TIME_TOLERANCE * dt
                 ),
@@ -662,15 +674,21 @@ impl Instance {
             return self.fail(
                 call,
                 format!(
-                    "communicationStepSize = {h} s would run more than {MAX_CYCLES_PER_STEP} control cycles"
+                    "communicationStepSize = {h:?} s would run {} control cycles of dt = {dt:?} s, more than {MAX_CYCLES_PER_STEP}",
+                    target.saturating_sub(m.cycle)
                 ),
             );
         }
         let input = m.inputs.step_input(m.params.contact_sensing);
+        let threshold = m.params.contact_threshold;
         let log_events = self.logger.enabled(Category::Events);
         let Some(g) = self.model.generator.as_mut() else {
             return self.fail(call, "no generator (internal error)");
         };
+        // Refuse bad inputs even when the step is too short to run a cycle.
+        if let Err(e) = g.check_input(&input) {
+            return self.fail(call, errors::step_refused(self.table, &e));
+        }
         let started = Instant::now();
         let first_cycle = self.model.cycle;
         let mut failure: Option<StepError> = None;
@@ -684,6 +702,8 @@ impl Instance {
                         self.logger
                             .event(|| format!("t = {time} s: phase {before} -> {phase}"));
                     }
+                    self.warnings
+                        .after_cycle(&self.logger, o, input.contact_sensing, threshold);
                 }
                 Err(e) => {
                     failure = Some(e);
@@ -691,8 +711,8 @@ impl Instance {
                 }
             }
         }
+        self.diagnostics.record(started.elapsed().as_secs_f64() * 1e6);
         let Some(e) = failure else {
-            self.model.compute_time_us = started.elapsed().as_secs_f64() * 1e6;
             self.model.time = t + h;
             self.model.last_successful_time = self.model.time;
             return Status::Ok;
@@ -702,7 +722,6 @@ impl Instance {
             return self.fail(call, errors::step_refused(self.table, &e));
         }
         let m = &mut self.model;
-        m.compute_time_us = started.elapsed().as_secs_f64() * 1e6;
         m.last_successful_time = m.start_time + m.cycle as f64 * dt;
         m.time = m.last_successful_time;
         m.state = State::StepFailed;
@@ -876,5 +895,5 @@ struct Reader<'a> {
     params: ParamValues,
     inputs: Inputs,
     output: Option<&'a Output>,
-    compute_time_us: f64,
+    diagnostics: Diagnostics,
 }

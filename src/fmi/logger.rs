@@ -205,6 +205,14 @@ impl Logger {
         self.log(Status::Warning, Category::StatusWarning, message);
     }
 
+    /// Log a warning built only when the category is enabled (no work, no allocation
+    /// otherwise: warnings may come from a control cycle).
+    pub fn warning_with(&self, message: impl FnOnce() -> String) {
+        if self.enabled(Category::StatusWarning) {
+            self.log(Status::Warning, Category::StatusWarning, &message());
+        }
+    }
+
     /// Log an event; `message` is only built when the category is enabled.
     pub fn event(&self, message: impl FnOnce() -> String) {
         if self.enabled(Category::Events) {

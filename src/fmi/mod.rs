@@ -40,6 +40,7 @@ pub mod args;
 pub mod boundary;
 pub mod buffers;
 pub mod constants;
+pub mod diagnostics;
 pub mod encoding;
 pub mod errors;
 pub mod functions;

@@ -36,8 +36,6 @@ pub struct Model {
     pub(super) last_successful_time: f64,
     /// `fmi2Terminated`.
     pub(super) terminate_requested: bool,
-    /// The `computeTime` output \[µs\].
-    pub(super) compute_time_us: f64,
 }
 
 impl Model {
@@ -56,7 +54,6 @@ impl Model {
             stale: true,
             last_successful_time: 0.0,
             terminate_requested: false,
-            compute_time_us: 0.0,
         }
     }
 

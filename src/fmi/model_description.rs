@@ -130,7 +130,7 @@ pub fn initial_unknowns(table: &Table) -> Vec<(usize, Vec<usize>)> {
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output && v.initial == Some(Initial::Calculated))
         .map(|(i, v)| {
-            let deps = if v.binding == Binding::ComputeTime {
+            let deps = if matches!(v.binding, Binding::ComputeTime | Binding::ComputeTimeMax) {
                 Vec::new()
             } else {
                 params.clone()

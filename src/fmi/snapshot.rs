@@ -12,8 +12,10 @@ use serde::{Deserialize, Serialize};
 
 const MAGIC: [u8; 8] = *b"MCCoMFMU";
 /// Bumped whenever the serialized state changes layout: 2 = CRC-32 frame ([`FRAME`]) and
-/// per-node contact parts in the generator window.
-pub const VERSION: u32 = 2;
+/// per-node contact parts in the generator window; 3 = no wall-clock time in the state (two
+/// identical runs serialize identical bytes), the plan's lowest pendulum, the outputs'
+/// notices and measured normal forces, the force distribution's warm start.
+pub const VERSION: u32 = 3;
 /// Bytes before the postcard payload.
 pub const FRAME: usize = 8;
 

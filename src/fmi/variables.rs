@@ -186,6 +186,8 @@ pub enum Binding {
     BooleanOutput(fn(&Output, At) -> bool),
     /// Wall-clock time of the last `fmi2DoStep` (kept by the instance, not the generator).
     ComputeTime,
+    /// Largest wall-clock time of one `fmi2DoStep` since instantiation or reset.
+    ComputeTimeMax,
 }
 
 impl PartialEq for Binding {
@@ -199,7 +201,9 @@ impl PartialEq for Binding {
             (Binding::RealOutput(a), Binding::RealOutput(b)) => same(a, b),
             (Binding::IntegerOutput(a), Binding::IntegerOutput(b)) => same(a, b),
             (Binding::BooleanOutput(a), Binding::BooleanOutput(b)) => same(a, b),
-            (Binding::Plan, Binding::Plan) | (Binding::ComputeTime, Binding::ComputeTime) => true,
+            (Binding::Plan, Binding::Plan)
+            | (Binding::ComputeTime, Binding::ComputeTime)
+            | (Binding::ComputeTimeMax, Binding::ComputeTimeMax) => true,
             _ => false,
         }
     }
@@ -209,9 +213,11 @@ impl Binding {
     /// The FMI type of a variable with this binding.
     pub const fn ty(self) -> VarType {
         match self {
-            Binding::RealParam(_) | Binding::RealInput(_) | Binding::RealOutput(_) | Binding::ComputeTime => {
-                VarType::Real
-            }
+            Binding::RealParam(_)
+            | Binding::RealInput(_)
+            | Binding::RealOutput(_)
+            | Binding::ComputeTime
+            | Binding::ComputeTimeMax => VarType::Real,
             Binding::IntegerParam(_) | Binding::IntegerOutput(_) => VarType::Integer,
             Binding::StepSwitch(_) | Binding::BooleanOutput(_) => VarType::Boolean,
             Binding::Plan => VarType::String,
@@ -228,7 +234,8 @@ impl Binding {
             Binding::RealOutput(_)
             | Binding::IntegerOutput(_)
             | Binding::BooleanOutput(_)
-            | Binding::ComputeTime => Causality::Output,
+            | Binding::ComputeTime
+            | Binding::ComputeTimeMax => Causality::Output,
         }
     }
 
@@ -616,7 +623,15 @@ const OUTPUTS: &[Row] = &[
         Some("us"),
         None,
         Binding::ComputeTime,
-        "Wall-clock time spent in the control cycles of the last fmi2DoStep. The only non-deterministic output: excluded from reproducibility guarantees.",
+        "Wall-clock time spent in the control cycles of the last fmi2DoStep. Non-deterministic (with computeTimeMax the only such outputs): excluded from reproducibility guarantees and from FMU states.",
+    ),
+    Row::new(
+        "computeTimeMax",
+        226,
+        Some("us"),
+        None,
+        Binding::ComputeTimeMax,
+        "Largest computeTime of one fmi2DoStep since instantiation or fmi2Reset (the worst case seen). Non-deterministic; not part of FMU states.",
     ),
 ];
 
@@ -1034,11 +1049,11 @@ mod tests {
     #[test]
     fn table_is_well_formed() {
         let t = Table::from_variables(build_variables()).expect("table");
-        // 17 parameters, 30 inputs, 26 scalar outputs + 4 limbs x 17.
+        // 17 parameters, 30 inputs, 27 scalar outputs + 4 limbs x 17.
         let count = |c| t.variables().iter().filter(|v| v.causality == c).count();
         assert_eq!(count(Causality::Parameter), 17);
         assert_eq!(count(Causality::Input), 30);
-        assert_eq!(count(Causality::Output), 26 + 4 * 17);
+        assert_eq!(count(Causality::Output), 27 + 4 * 17);
         for v in t.variables() {
             assert_eq!(t.by_vr(v.vr).map(|x| &x.name), Some(&v.name));
             assert_eq!(t.by_name(&v.name).map(|x| x.vr), Some(v.vr), "{}", v.name);
@@ -1180,13 +1195,13 @@ mod tests {
                 }
             }
         }
-        // Every Real output but the wall-clock computeTime reads the generator's output.
+        // Every Real output but the wall-clock computeTime(Max) reads the generator's output.
         let reals = Table::get()
             .variables()
             .iter()
             .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
             .count();
-        assert_eq!(seen.len(), reals - 1);
+        assert_eq!(seen.len(), reals - 2);
         // Spot checks that a name reads the field it says.
         let read = |name: &str| match Table::get().by_name(name).map(|v| (v.binding, v.at)) {
             Some((Binding::RealOutput(get), at)) => get(&o, at),

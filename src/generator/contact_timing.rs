@@ -63,6 +63,19 @@ impl TimelineChange {
     }
 }
 
+/// A phase that ended at its maximum duration without the contact it waited for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MissedContact {
+    /// The phase.
+    pub phase: usize,
+    /// The limbs that did not land (index = `Limb::index`).
+    pub limbs: [bool; LIMB_COUNT],
+    /// Its planned end (start + nominal duration) \[s\].
+    pub planned_end: f64,
+    /// Where it ended: the planned end extended to the maximum \[s\].
+    pub end: f64,
+}
+
 /// Contact detection and timing-adjustment state of the current phase (§III-C).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(super) struct ContactState {
@@ -126,17 +139,21 @@ impl ContactTiming {
         self.contact.landed[i].then_some(self.contact.landing_pos[i])
     }
 
-    /// Debounced contact detection from the measured normal forces.
-    pub fn sense(&mut self, input: &StepInput, schedule: &Schedule, params: &Params) {
+    /// Debounced contact detection from the measured normal forces; returns them (along the
+    /// normal of each limb's current or next contact; zero without sensing). A negative
+    /// (pulling) normal force — a toe scraping the side of a block — is "not in contact".
+    pub fn sense(&mut self, input: &StepInput, schedule: &Schedule, params: &Params) -> [f64; LIMB_COUNT] {
+        let mut normal = [0.0; LIMB_COUNT];
         if !input.contact_sensing {
             self.contact.detected = schedule.plan.in_contact(self.current);
-            return;
+            return normal;
         }
         let need = params.contact_debounce.max(1);
         for i in 0..LIMB_COUNT {
             let fnorm = input.wrench[i]
                 .force
                 .dot(&schedule.contact_normal(i, self.current));
+            normal[i] = fnorm;
             let c = &mut self.contact;
             c.count[i] = if fnorm > params.contact_threshold {
                 c.count[i].saturating_add(1)
@@ -145,12 +162,15 @@ impl ContactTiming {
             };
             c.detected[i] = c.count[i] >= need;
         }
+        normal
     }
 
     /// The timing adjustment at time `t`: end, extend or keep the current phase (module doc),
     /// moving the schedule's phase ends and landed contacts and re-targeting the CoM-height
     /// offset. `limb_pos` are the limbs' reference positions (of the previous cycle), where a
     /// limb detected now has landed; `height_offset` is the modification's CoM height offset.
+    /// Returns what changed in the timeline, and the last phase that ended at its maximum
+    /// without its contact this cycle.
     #[allow(clippy::too_many_arguments)]
     pub fn adjust(
         &mut self,
@@ -161,9 +181,10 @@ impl ContactTiming {
         limb_pos: &[Vector3<f64>; LIMB_COUNT],
         height_offset: f64,
         params: &Params,
-    ) -> TimelineChange {
+    ) -> (TimelineChange, Option<MissedContact>) {
         let dt = params.dt;
         let mut changed = TimelineChange::None;
+        let mut miss = None;
         let mut landing_ctx = Landing {
             schedule,
             height,
@@ -237,6 +258,13 @@ impl ContactTiming {
             }
             // Maximum reached without contact: report and move on, landing where the limb is.
             self.missed += 1;
+            let planned_end = schedule.start(j) + schedule.plan.phases[j].duration;
+            miss = Some(MissedContact {
+                phase: j,
+                limbs: std::array::from_fn(|i| landing[i] && !self.contact.landed[i]),
+                planned_end,
+                end,
+            });
             for i in (0..LIMB_COUNT).filter(|&i| landing[i] && !self.contact.landed[i]) {
                 self.contact.landing_pos[i] = limb_pos[i];
             }
@@ -244,7 +272,7 @@ impl ContactTiming {
             changed = changed.and(TimelineChange::moved(moved));
             self.enter_phase(j + 1);
         }
-        changed
+        (changed, miss)
     }
 
     fn enter_phase(&mut self, j: usize) {

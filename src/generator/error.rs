@@ -32,7 +32,7 @@ pub enum GeneratorError {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StepError {
     /// A measured wrench component is NaN or infinite.
-    #[error("measured wrench of limb `{limb}`, component `{component}` is not finite ({value})")]
+    #[error("measured wrench of limb `{limb}`, component `{component}` is not finite ({value:?})")]
     NonFinite {
         /// Limb name.
         limb: &'static str,
@@ -41,24 +41,28 @@ pub enum StepError {
         /// The value.
         value: f64,
     },
-    /// A measured normal force pulls (below −contact_threshold along the contact normal).
-    #[error(
-        "measured wrench of limb `{limb}`: normal force {value} N pulls on the surface (< −{threshold} N)"
-    )]
-    NegativeNormal {
-        /// Limb name.
-        limb: &'static str,
-        /// Normal component f·n \[N\].
-        value: f64,
-        /// The tolerance band (the contact threshold) \[N\].
-        threshold: f64,
-    },
     /// A modification input is NaN or infinite.
-    #[error("modification input `{field}` is not finite ({value})")]
+    #[error("modification input `{field}` is not finite ({value:?})")]
     NonFiniteModification {
         /// Field name.
         field: &'static str,
         /// The value.
         value: f64,
+    },
+    /// A modification input is outside its range.
+    #[error("modification input `{field}` = {value:?} is outside [{min:?}, {max:?}]{unit}: {why}")]
+    OutOfRange {
+        /// Field name.
+        field: &'static str,
+        /// The value.
+        value: f64,
+        /// Smallest accepted value.
+        min: f64,
+        /// Largest accepted value.
+        max: f64,
+        /// Unit, with a leading space (` m`).
+        unit: &'static str,
+        /// Where the range comes from.
+        why: &'static str,
     },
 }

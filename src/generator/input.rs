@@ -49,15 +49,35 @@ pub struct StepInput {
     pub modification: Modification,
 }
 
+/// Largest horizontal norm of `next_landing_offset` \[m\]: larger offsets are clamped to it.
+pub const MAX_LANDING_OFFSET: f64 = 0.5;
+/// Largest |z| of `next_landing_offset` \[m\]: larger offsets are clamped to it.
+pub const MAX_LANDING_RISE: f64 = 0.3;
+/// Largest raise of the CoM height by `com_height_offset` \[m\].
+pub const MAX_HEIGHT_OFFSET: f64 = 0.5;
+
+impl Modification {
+    /// The landing offset within its range: horizontal norm ≤ [`MAX_LANDING_OFFSET`] (scaled
+    /// down along its direction), |z| ≤ [`MAX_LANDING_RISE`]; and whether it was clamped.
+    pub fn clamped_landing_offset(&self) -> (Vector3<f64>, bool) {
+        let o = self.next_landing_offset;
+        let mut c = o;
+        let h = o.xy().norm();
+        if h > MAX_LANDING_OFFSET {
+            let k = MAX_LANDING_OFFSET / h;
+            c.x *= k;
+            c.y *= k;
+        }
+        c.z = c.z.clamp(-MAX_LANDING_RISE, MAX_LANDING_RISE);
+        (c, c != o)
+    }
+}
+
 impl StepInput {
     /// Refuse an input before anything changes: every measured wrench component and every
-    /// modification finite, and with sensing no limb pulling on its surface (normal force
-    /// below −`threshold` along `normal(limb index)`).
-    pub(super) fn check(
-        &self,
-        normal: impl Fn(usize) -> Vector3<f64>,
-        threshold: f64,
-    ) -> Result<(), StepError> {
+    /// modification finite, and `com_height_offset` within `height_range` (the lowest offset
+    /// keeps every pendulum of the plan at least `min_pendulum_height` tall).
+    pub(super) fn check(&self, height_range: (f64, f64)) -> Result<(), StepError> {
         for l in Limb::ALL {
             let w = &self.wrench[l.index()];
             for (k, v) in w.force.iter().chain(w.moment.iter()).enumerate() {
@@ -66,16 +86,6 @@ impl StepInput {
                         limb: l.plan_name(),
                         component: WRENCH_COMPONENTS[k],
                         value: *v,
-                    });
-                }
-            }
-            if self.contact_sensing {
-                let fnorm = w.force.dot(&normal(l.index()));
-                if fnorm < -threshold {
-                    return Err(StepError::NegativeNormal {
-                        limb: l.plan_name(),
-                        value: fnorm,
-                        threshold,
                     });
                 }
             }
@@ -93,6 +103,18 @@ impl StepInput {
             if !value.is_finite() {
                 return Err(StepError::NonFiniteModification { field, value });
             }
+        }
+        let (lo, hi) = height_range;
+        if !(lo..=hi).contains(&m.com_height_offset) {
+            return Err(StepError::OutOfRange {
+                field: "com_height_offset",
+                value: m.com_height_offset,
+                min: lo,
+                max: hi,
+                unit: " m",
+                why: "lower, the lowest pendulum of the plan in force (z_G − Σ α p_z, eq. 18) would be \
+                      shorter than min_pendulum_height; higher than 0.5 m is not a walking height change",
+            });
         }
         Ok(())
     }

@@ -46,22 +46,24 @@ pub mod timeline;
 mod window;
 pub mod wrench;
 
+pub use contact_timing::MissedContact;
 pub use error::{GeneratorError, StepError};
 pub use height_offset::HEIGHT_BLEND_TIME;
-pub use input::{Modification, StepInput};
+pub use input::{Modification, StepInput, MAX_HEIGHT_OFFSET, MAX_LANDING_OFFSET, MAX_LANDING_RISE};
 pub use limb_refs::MIN_TRANSFER_TIME;
-pub use output::{LimbOutput, Output};
+pub use output::{LimbOutput, Notices, Output};
 pub use schedule::PARK_HEIGHT;
 
 use contact_timing::ContactTiming;
 use distribution::{DistributionSettings, Distributor};
 use height_offset::HeightOffset;
+use limb::LIMB_COUNT;
 use limb_refs::LimbRefs;
 use long_term::{LongTermState, NodeDynamics};
 use modification::Modifications;
 use output::{ComMotion, OutputParts};
 use params::{ParamError, Params};
-use pendulum::{check_dynamics, dyn_err, node_dynamics};
+use pendulum::{dyn_err, node_dynamics};
 use plan::Plan;
 use schedule::Schedule;
 use short_term::ShortTermAxis;
@@ -115,8 +117,7 @@ impl Generator {
         params.validate()?;
         plan.validate()?;
         plan.check_slopes(params.friction, 0)?;
-        let schedule = Schedule::new(plan, 0.0);
-        check_dynamics(&params, &schedule.plan, &schedule.timeline)?;
+        let schedule = Schedule::new(plan, 0.0, &params)?;
         let mut hint = 0;
         let s0 = schedule.sample(0.0, &mut hint);
         let d0 = node_dynamics(&params, &s0).map_err(|m| dyn_err(&schedule.plan, 0, 0.0, m))?;
@@ -145,20 +146,17 @@ impl Generator {
         };
         g.window
             .refresh(&Nodes::of(&g.params, &g.schedule, &g.height, g.cycle));
-        g.output = g.instant();
+        g.output = g.instant([0.0; LIMB_COUNT], Notices::default());
         Ok(g)
     }
 
     /// Advance one control cycle ΔT. On error nothing changes.
     pub fn step(&mut self, input: &StepInput) -> Result<&Output, StepError> {
+        self.check_input(input)?;
         let (t, current) = (self.time(), self.timing.current);
-        input.check(
-            |i| self.schedule.contact_normal(i, current),
-            self.params.contact_threshold,
-        )?;
         // Everything below is infallible: the input was the only thing that could be wrong.
         // §I: any locomotion parameter may change at any cycle.
-        let modified = self.modification.apply(
+        let (modified, landing_offset_clamped) = self.modification.apply(
             &input.modification,
             t,
             current,
@@ -166,8 +164,8 @@ impl Generator {
             &mut self.height,
         );
         // §III-C: debounced contact detection, then the contact-timing adjustment.
-        self.timing.sense(input, &self.schedule, &self.params);
-        let change = self.timing.adjust(
+        let normal_force = self.timing.sense(input, &self.schedule, &self.params);
+        let (change, missed_contact) = self.timing.adjust(
             t,
             input.contact_sensing,
             &mut self.schedule,
@@ -194,12 +192,16 @@ impl Generator {
         let nodes = Nodes::of(&self.params, &self.schedule, &self.height, self.cycle);
         self.window.slide(&nodes);
         // Limb references, CoM motion, centroidal wrench (eq. 3), feasible ZMP (§IV-A).
-        self.output = self.instant();
+        let notices = Notices {
+            landing_offset_clamped,
+            missed_contact,
+        };
+        self.output = self.instant(normal_force, notices);
         Ok(&self.output)
     }
 
     /// The outputs of the current instant k·ΔT (also at t = 0 and right after a replan).
-    fn instant(&mut self) -> Output {
+    fn instant(&mut self, normal_force: [f64; LIMB_COUNT], notices: Notices) -> Output {
         let t = self.time();
         let j = self.timing.current;
         // Limb references: at the contact, where landed, or along the swing (§III-C, §IV-B).
@@ -234,8 +236,24 @@ impl Generator {
             now: &now,
             limbs: &self.limbs.refs,
             distribution: &dist,
+            normal_force,
+            notices,
         }
         .output()
+    }
+
+    /// Check a per-cycle input as [`Self::step`] does, without running a cycle: every value
+    /// finite, `com_height_offset` within [`Self::com_height_offset_range`].
+    pub fn check_input(&self, input: &StepInput) -> Result<(), StepError> {
+        input.check(self.com_height_offset_range())
+    }
+
+    /// The range of the `com_height_offset` modification \[m\]: down to the offset that makes
+    /// the plan's lowest pendulum (eq. 18) exactly `min_pendulum_height` tall, up to
+    /// [`input::MAX_HEIGHT_OFFSET`].
+    pub fn com_height_offset_range(&self) -> (f64, f64) {
+        let lo = (self.params.min_pendulum_height - self.schedule.lowest_pendulum).min(0.0);
+        (lo, input::MAX_HEIGHT_OFFSET)
     }
 
     /// Where the window's nodes come from now (for `&self` queries; stages that change the
@@ -338,8 +356,7 @@ impl Generator {
         plan.validate()?;
         plan.check_slopes(self.params.friction, 0)?;
         let t = self.time();
-        let schedule = Schedule::new(plan, t);
-        check_dynamics(&self.params, &schedule.plan, &schedule.timeline)?;
+        let schedule = Schedule::new(plan, t, &self.params)?;
         let z_new = height::height_at(&schedule.plan, &schedule.timeline, 0.0);
         let (z, dz) = (self.output.com.z, self.output.com_vel.z);
         self.schedule = schedule;
@@ -351,7 +368,7 @@ impl Generator {
         self.limbs.replan();
         self.window
             .refresh(&Nodes::of(&self.params, &self.schedule, &self.height, self.cycle));
-        self.output = self.instant();
+        self.output = self.instant([0.0; LIMB_COUNT], Notices::default());
         Ok(())
     }
 }

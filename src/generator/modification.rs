@@ -16,8 +16,10 @@ pub(super) struct Modifications {
 }
 
 impl Modifications {
-    /// Apply a change of the modification input at time `t` in phase `current`; returns
-    /// whether anything was applied (the input differs from the last one).
+    /// Apply a change of the modification input at time `t` in phase `current` (the landing
+    /// offset clamped to its range, [`Modification::clamped_landing_offset`]); returns whether
+    /// anything was applied (the input differs from the last one) and whether the landing
+    /// offset was clamped.
     pub fn apply(
         &mut self,
         m: &Modification,
@@ -25,10 +27,15 @@ impl Modifications {
         current: usize,
         schedule: &mut Schedule,
         height: &mut HeightOffset,
-    ) -> bool {
+    ) -> (bool, bool) {
+        let (offset, clamped) = m.clamped_landing_offset();
+        let m = &Modification {
+            next_landing_offset: offset,
+            ..*m
+        };
         let last = self.last;
         if *m == last {
-            return false;
+            return (false, clamped);
         }
         self.last = *m;
         let j = current;
@@ -73,6 +80,6 @@ impl Modifications {
             let to = height.target() + d_h;
             height.retarget(t, to, t + HEIGHT_BLEND_TIME);
         }
-        true
+        (true, clamped)
     }
 }

@@ -1,6 +1,6 @@
 //! What the generator outputs for one instant.
 
-use super::contact_timing::ContactTiming;
+use super::contact_timing::{ContactTiming, MissedContact};
 use super::distribution::{DistributionResult, QpStatus};
 use super::limb::LIMB_COUNT;
 use super::long_term::{LongTermState, NodeDynamics};
@@ -24,6 +24,18 @@ pub struct LimbOutput {
     pub ratio: Vector3<f64>,
     /// Reference wrench of the limb (eq. 10-12), moment about `position`.
     pub wrench: Wrench,
+    /// Measured normal force along the normal of the limb's current (or next) contact, as
+    /// used for the contact detection \[N\] (0 without sensing; negative: pulling).
+    pub normal_force: f64,
+}
+
+/// What happened to the inputs in one cycle, for whoever reports it (the FMU logs it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Notices {
+    /// The landing offset input was outside its range and was clamped to it.
+    pub landing_offset_clamped: bool,
+    /// A phase ended at its maximum duration without its contact this cycle (§III-C).
+    pub missed_contact: Option<MissedContact>,
 }
 
 /// Everything the generator outputs for one instant.
@@ -64,6 +76,8 @@ pub struct Output {
     pub feasible_zmp: Vector3<f64>,
     /// Per-limb outputs (index = `Limb::index`).
     pub limbs: [LimbOutput; LIMB_COUNT],
+    /// What happened to the inputs this cycle.
+    pub notices: Notices,
 }
 
 /// The CoM motion of one instant: horizontal from the short-term tracking (eq. 23-26) on the
@@ -122,6 +136,8 @@ pub(super) struct OutputParts<'a> {
     pub now: &'a PlanSample,
     pub limbs: &'a [LimbRef; LIMB_COUNT],
     pub distribution: &'a DistributionResult,
+    pub normal_force: [f64; LIMB_COUNT],
+    pub notices: Notices,
 }
 
 impl OutputParts<'_> {
@@ -144,6 +160,7 @@ impl OutputParts<'_> {
             planned_zmp: m.planned_zmp,
             qp_status: d.status,
             feasible_zmp: d.zmp,
+            notices: self.notices,
             ..Output::default()
         };
         for a in 0..2 {
@@ -157,6 +174,7 @@ impl OutputParts<'_> {
                 velocity: self.limbs[i].velocity,
                 ratio: self.now.alpha[i],
                 wrench: d.limbs[i],
+                normal_force: self.normal_force[i],
             };
         }
         o

@@ -106,15 +106,22 @@ pub(super) fn dyn_err(plan: &Plan, phase: usize, time: f64, message: String) -> 
 /// one of its ends. ω·ΔT ≤ 1 is checked with the largest g + z̈_G over the smallest h
 /// (an upper bound of ω² on the piece). Every candidate instant is evaluated with the same
 /// functions the window samples with.
-pub(super) fn check_dynamics(params: &Params, plan: &Plan, tl: &Timeline) -> Result<(), GeneratorError> {
+///
+/// Returns the lowest pendulum height of the plan \[m\] (what bounds a negative online
+/// CoM-height offset).
+pub(super) fn check_dynamics(params: &Params, plan: &Plan, tl: &Timeline) -> Result<f64, GeneratorError> {
+    let mut lowest = f64::INFINITY;
     for j in 0..plan.phases.len().min(tl.len()) {
-        check_phase(params, plan, tl, j).map_err(|(t, m)| dyn_err(plan, j, t, m))?;
+        let h = check_phase(params, plan, tl, j).map_err(|(t, m)| dyn_err(plan, j, t, m))?;
+        lowest = lowest.min(h);
     }
-    Ok(())
+    Ok(lowest)
 }
 
-/// The check of [`check_dynamics`] on phase `j`; `Err((plan time, message))`.
-fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<(), (f64, String)> {
+/// The check of [`check_dynamics`] on phase `j`: its lowest pendulum height, or
+/// `Err((plan time, message))`.
+fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<f64, (f64, String)> {
+    let mut lowest = f64::INFINITY;
     let (start, end) = (tl.start(j), tl.end(j));
     let seg = Segment::in_phase(plan, tl, j);
     let pieces: &[(f64, f64)] = if ratio::is_transfer_phase(plan, j) {
@@ -185,6 +192,7 @@ fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<
                 }
                 h_min = h_min.min(v);
             }
+            lowest = lowest.min(h_min);
             let omega = (gz_max / h_min).sqrt();
             if !(omega * params.dt <= 1.0) {
                 return Err((
@@ -197,7 +205,7 @@ fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<
             }
         }
     }
-    Ok(())
+    Ok(lowest)
 }
 
 /// Interior instants of the piece [ta, tb] where h' = 0, for h = z_G − (P_a + ΔP·s(τ_p)),

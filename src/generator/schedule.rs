@@ -3,7 +3,10 @@
 //! adjustment of §III-C) and the instant at which its t = 0 happened (changes on a replan).
 //! Every stage asks it where and when the contacts are.
 
+use super::error::GeneratorError;
 use super::limb::LIMB_COUNT;
+use super::params::Params;
+use super::pendulum::check_dynamics;
 use super::plan::Plan;
 use super::sampler::{self, PlanSample};
 use super::timeline::Timeline;
@@ -18,17 +21,22 @@ pub(super) struct Schedule {
     pub plan: Plan,
     pub timeline: Timeline,
     pub origin: f64,
+    /// The lowest pendulum height z_G − Σ α p_z of the plan as loaded (eq. 18) \[m\].
+    pub lowest_pendulum: f64,
 }
 
 impl Schedule {
-    /// The plan with its nominal timing, starting at absolute time `origin`.
-    pub fn new(plan: Plan, origin: f64) -> Schedule {
+    /// The plan with its nominal timing, starting at absolute time `origin`, after the
+    /// dynamics check of eq. 18 (its error names the phase and instant).
+    pub fn new(plan: Plan, origin: f64, params: &Params) -> Result<Schedule, GeneratorError> {
         let timeline = Timeline::nominal(&plan);
-        Schedule {
+        let lowest_pendulum = check_dynamics(params, &plan, &timeline)?;
+        Ok(Schedule {
             plan,
             timeline,
             origin,
-        }
+            lowest_pendulum,
+        })
     }
 
     /// Absolute start time of phase `j`.

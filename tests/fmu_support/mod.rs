@@ -196,7 +196,7 @@ impl Slave {
 }
 
 fn is_compared_output(v: &Variable) -> bool {
-    v.causality == Causality::Output && v.binding != Binding::ComputeTime
+    v.causality == Causality::Output && !matches!(v.binding, Binding::ComputeTime | Binding::ComputeTimeMax)
 }
 
 /// (measured-wrench input VRs, reference-wrench output VRs), matching order.

@@ -70,11 +70,11 @@ class Harness:
         return [
             v.valueReference
             for v in self.md.modelVariables
-            if v.causality == "output" and v.type == kind and v.name != "computeTime"
+            if v.causality == "output" and v.type == kind and not v.name.startswith("computeTime")
         ]
 
     def snapshot(self, s):
-        """All outputs except computeTime, Reals as exact floats."""
+        """All outputs except the wall-clock computeTime(Max), Reals as exact floats."""
         return (
             tuple(s.getReal(self.outputs("Real")))
             + tuple(s.getInteger(self.outputs("Integer")))

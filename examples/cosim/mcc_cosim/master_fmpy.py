@@ -24,7 +24,7 @@ from .paths import GENERATOR, PLANT, generator_fmu, plant_fmu
 from .results import Result
 
 # Outputs not recorded by default: wall-clock measurement (not reproducible).
-NOT_RECORDED = {"computeTime"}
+NOT_RECORDED = {"computeTime", "computeTimeMax"}
 
 
 def recorded_outputs(fmu, extra_excluded=()):
