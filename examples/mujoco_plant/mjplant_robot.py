@@ -237,10 +237,12 @@ def build_mjcf(p, torso_pos, limb_q):
         out.append('      </body>')
     out += ['    </body>', '  </worldbody>', '  <actuator>']
     kp, kv, fl = p.legStiffness, p.legDamping, p.legForceLimit
-    for i, limb in enumerate(LIMBS):
+    # slides first (ctrl[0:12] in limb order x, y, z), then the ankles (ctrl[12:16])
+    for limb in LIMBS:
         for a in "xyz":
             out.append(f'    <position name="{limb}.s{a}" joint="{limb}.s{a}" kp="{kp!r}" kv="{kv!r}" '
                        f'forcelimited="true" forcerange="{-fl!r} {fl!r}"/>')
+    for i, limb in enumerate(LIMBS):
         if IS_FOOT[i]:
             for j in ("pitch", "roll"):
                 out.append(f'    <position name="{limb}.{j}" joint="{limb}.{j}" kp="{p.ankleStiffness!r}" '
@@ -289,8 +291,8 @@ class Robot:
     ``fallen`` (latched): the torso tilt (angle of its z axis from the vertical) exceeds
     ``tiltLimit`` (30 deg), or the CoM is less than ``fallHeight`` (0.3 m) above the
     lowest terrain, or the torso touches the terrain.
-    ``slips``: communication steps in which a limb carrying more than 20 N slides over its
-    contact at more than 2 cm/s (summed over limbs).
+    ``slips``: communication steps in which a limb carrying more than 20 N moved more than
+    2 cm/s horizontally over the step (summed over limbs).
     """
 
     def __init__(self, p, u):
@@ -319,7 +321,7 @@ class Robot:
                                  for limb in LIMBS[:2]])
         self.ankle_u = np.array([[m.actuator(f"{limb}.{j}").id for j in ("pitch", "roll")] for limb in LIMBS[:2]])
         self.kv_over_kp = p.legDamping / p.legStiffness
-        self._slide_u = self.slide_u.ravel()
+        assert list(self.slide_u.ravel()) == list(range(12)) and list(self.ankle_u.ravel()) == list(range(12, 16))
         # controller state
         self.dz = np.zeros(4)  # force damping offsets [m]
         self.dth = np.zeros((2, 2))  # ankle damping offsets (pitch, roll) [rad]
@@ -366,8 +368,8 @@ class Robot:
         # references of time t arrive at t: latency compensation)
         self._ctrl0 = (q + self.kv_over_kp * qd).ravel()
         self._ctrl_rate = qd.ravel()
-        d.ctrl[self.ankle_u.ravel()] = self.dth.ravel()
-        d.ctrl[self.slide_u.ravel()] = self._ctrl0
+        d.ctrl[12:16] = self.dth.ravel()
+        d.ctrl[:12] = self._ctrl0
 
     def _stabilize(self, u, h):
         p = self.p
@@ -404,33 +406,52 @@ class Robot:
     def _measure(self):
         m, d = self.m, self.d
         mujoco.mj_subtreeVel(m, d)
-        force = np.zeros((4, 3))
-        moment = np.zeros((4, 3))
-        touching = np.zeros(4, bool)
+        acc = [[0.0] * 6 for _ in range(4)]  # force, moment per limb
+        touching = [False] * 4
         torso_hit = False
         self.pos = d.xpos[self.limb_body].copy()
         n = d.ncon
         if n:
             con = d.contact
-            g1 = con.geom1[:n]
-            g2 = con.geom2[:n]
+            g1 = con.geom1[:n].tolist()
+            g2 = con.geom2[:n].tolist()
+            frames = con.frame[:n].tolist()
+            cpos = con.pos[:n].tolist()
+            limb_pos = self.pos.tolist()
+            geom_limb = self.geom_limb
             f6 = self._f6
             for k in range(n):
-                a, b = self.geom_limb[g1[k]], self.geom_limb[g2[k]]
-                i, sign = (b, 1.0) if b >= 0 else (a, -1.0)
+                i = geom_limb[g2[k]]
+                sign = 1.0
                 if i < 0:
-                    continue
+                    i = geom_limb[g1[k]]
+                    sign = -1.0
+                    if i < 0:
+                        continue
                 if i == 4:
                     torso_hit = True
                     continue
                 mujoco.mj_contactForce(m, d, k, f6)
-                fr = con.frame[k].reshape(3, 3)
-                fw = sign * (fr.T @ f6[:3])
-                r = con.pos[k] - self.pos[i]
-                force[i] += fw
-                moment[i] += np.cross(r, fw)
+                fn, f1, f2 = f6[0] * sign, f6[1] * sign, f6[2] * sign
+                fr = frames[k]
+                # world force = frame^T f (the frame's rows are the normal and tangents)
+                fx = fr[0] * fn + fr[3] * f1 + fr[6] * f2
+                fy = fr[1] * fn + fr[4] * f1 + fr[7] * f2
+                fz = fr[2] * fn + fr[5] * f1 + fr[8] * f2
+                p = cpos[k]
+                o = limb_pos[i]
+                rx, ry, rz = p[0] - o[0], p[1] - o[1], p[2] - o[2]
+                a = acc[i]
+                a[0] += fx
+                a[1] += fy
+                a[2] += fz
+                a[3] += ry * fz - rz * fy
+                a[4] += rz * fx - rx * fz
+                a[5] += rx * fy - ry * fx
                 touching[i] = True
-        self.force, self.moment, self.touching = force, moment, touching
+        w = np.array(acc)
+        self.force, self.moment = w[:, :3], w[:, 3:]
+        self.touching = np.array(touching)
         c = d.subtree_com[self.torso]
         R = d.xmat[self.torso].reshape(3, 3)
         tilt = math.acos(max(-1.0, min(1.0, R[2, 2])))
@@ -439,12 +460,6 @@ class Robot:
         if not self.fallen and (tilt > self.p.tiltLimit or c[2] - self.base < self.p.fallHeight or torso_hit):
             self.fallen = True
             self.fall_time = float(self.t)
-
-    def limb_speed(self, i):
-        """Linear speed of limb i's frame origin [m/s]."""
-        v = np.zeros(6)
-        mujoco.mj_objectVelocity(self.m, self.d, mujoco.mjtObj.mjOBJ_BODY, self.limb_body[i], v, 0)
-        return v[3:]
 
     def step(self, u, h):
         """Advance by one communication step ``h`` (must be substeps x timestep) with the
@@ -460,19 +475,19 @@ class Robot:
         else:
             d.xfrc_applied[self.torso, :3] = 0.0
         ctrl = d.ctrl
-        su = self._slide_u
+        c0, rate = self._ctrl0, self._ctrl_rate
         dt = p.timestep
         m = self.m
         for j in range(1, p.substeps + 1):
-            ctrl[su] = self._ctrl0 + (j * dt) * self._ctrl_rate
+            ctrl[:12] = c0 + (j * dt) * rate
             mujoco.mj_step(m, d)
         self.t += h
+        before = self.pos
         self._measure()
-        for i in range(4):
-            if self.touching[i] and self.force[i, 2] > 20.0:
-                v = self.limb_speed(i)
-                if math.hypot(v[0], v[1]) > 0.02:
-                    self.slips += 1
+        # slips: a loaded limb whose frame moved over the step faster than 2 cm/s horizontally
+        moved = self.pos[:, :2] - before[:, :2]
+        speed2 = (moved[:, 0] ** 2 + moved[:, 1] ** 2) / (h * h)
+        self.slips += int(np.count_nonzero(self.touching & (self.force[:, 2] > 20.0) & (speed2 > 0.02 ** 2)))
         if not np.all(np.isfinite(d.qpos)):
             raise FloatingPointError(f"MuJoCo state is not finite at t = {self.t:.3f} s")
 

@@ -92,6 +92,7 @@ class MujocoPlant(Fmi2Slave):
         for name in self._param_names:
             setattr(self, name, getattr(defaults, name))
         self._u = [0.0] * N_IN
+        self._perm = {}
         self._stance = [False] * len(LIMBS)
         self._y = [0.0] * N_OUT
         self._touching = [False] * len(LIMBS)
@@ -190,8 +191,17 @@ class MujocoPlant(Fmi2Slave):
 
     # ---- fast paths for the block transfers a master does every step -----------------
     def set_real(self, vrs, values):
-        if vrs == self._u_vrs:
-            self._u = list(values)
+        # A master sets all Real inputs in one call, in the order of its connection table:
+        # map that order onto the input layout once, then copy.
+        key = tuple(vrs)
+        perm = self._perm.get(key)
+        if perm is None and len(key) == N_IN and set(key) == set(self._u_vrs):
+            where = {vr: k for k, vr in enumerate(self._u_vrs)}
+            perm = self._perm[key] = [where[vr] for vr in key]
+        if perm is not None:
+            u = self._u = [0.0] * N_IN
+            for k, v in zip(perm, values):
+                u[k] = v
             return
         super().set_real(vrs, values)
 

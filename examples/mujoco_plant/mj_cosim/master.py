@@ -1,0 +1,184 @@
+"""Co-simulation master (fmpy) for MultiContactCoM.fmu + MujocoPlant.fmu.
+
+The scheme of ``mcc_cosim.master_fmpy`` (Jacobi, 5 ms communication step, initial
+exchange in initialization mode), with what the MuJoCo plant needs:
+
+* the connection table of :mod:`mj_cosim.connections`; the measured-position connections
+  are skipped with a note when the generator FMU has no such inputs, and the generator's
+  ``measuredPositionsConnected`` parameter is set to true when it has them;
+* the measured normal force passed to the generator is clamped at 0 (see
+  :data:`CLAMP_NEGATIVE_NORMAL_FORCE`);
+* a run ends early ``after_fall`` s after the plant reports ``fallen``, or at the first
+  failing FMI call (the error is kept in ``result.meta["error"]``, the rows so far are
+  returned): a sweep records it as a failure instead of aborting;
+* FMUs are unzipped once per process and path (:func:`load`), so a worker running many
+  tasks loads each binary once.
+"""
+
+import os
+import time as _time
+
+import numpy as np
+from mcc_cosim.master_fmpy import recorded_outputs
+from mcc_cosim.model import Fmu, FmuError, Instance
+from mcc_cosim.paths import GENERATOR, PLANT
+from mcc_cosim.results import Result
+
+from . import connections as _conn
+from .paths import generator_fmu, plant_fmu
+
+# TODO(remove when the generator accepts negative normal forces): the generator refuses a
+# doStep (fmi2Error) when a limb's measured normal force is below -contactThreshold, which a
+# swing toe scraping a block's side produces in MuJoCo. Until the generator takes a finite
+# negative normal force as "not in contact", the master passes max(f_z, 0) (all contact
+# normals of the plans used here are +z).
+CLAMP_NEGATIVE_NORMAL_FORCE = True
+
+_LOADED = {}
+
+
+def load(path):
+    """The :class:`mcc_cosim.model.Fmu` of ``path``, unzipped once per process (keyed by
+    path, size and modification time)."""
+    st = os.stat(path)
+    key = (os.path.abspath(path), st.st_size, st.st_mtime_ns)
+    fmu = _LOADED.get(key)
+    if fmu is None:
+        fmu = _LOADED[key] = Fmu(path)
+    return fmu
+
+
+class Master:
+    def __init__(self, generator_params=None, plant_params=None, step=0.005, generator_path=None,
+                 plant_path=None, connections=None, note=print, after_fall=0.5):
+        self.step = float(step)
+        self.fmus = {GENERATOR: load(generator_path or generator_fmu()),
+                     PLANT: load(plant_path or plant_fmu())}
+        self.connections, self.measured_positions = _conn.usable(
+            list(connections or _conn.table()), self.fmus, note)
+        self.params = {GENERATOR: dict(generator_params or {}), PLANT: dict(plant_params or {})}
+        gen = self.fmus[GENERATOR]
+        flag = _conn.MEASURED_POSITIONS_PARAMETER
+        if self.measured_positions and flag in gen.vars:
+            self.params[GENERATOR].setdefault(flag, True)
+        elif flag in gen.vars:
+            self.params[GENERATOR].setdefault(flag, False)
+        self.after_fall = after_fall
+
+    def run(self, stop, events=()):
+        """Simulate [0, stop]; return a :class:`mcc_cosim.results.Result` whose ``meta``
+        has ``error`` (None or the failing call's message), ``fell_at``, wall times."""
+        h = self.step
+        n_steps = round(stop / h)
+        t_wall0 = _time.perf_counter()
+        gen = Instance(self.fmus[GENERATOR], GENERATOR)
+        plant = Instance(self.fmus[PLANT], PLANT)
+        inst = {GENERATOR: gen, PLANT: plant}
+        rows = []
+        error = None
+        fell_at = None
+        t_loop0 = t_wall0
+        cpu0 = _time.process_time()
+        try:
+            for name, i in inst.items():
+                i.setup(0.0, n_steps * h)
+                for var, value in self.params[name].items():
+                    i.set(var, value)
+            for i in inst.values():
+                i.enter_init()
+            self._blocks(inst)
+            values = {GENERATOR: self._read(GENERATOR)}
+            self._write(PLANT, values)
+            values[PLANT] = self._read(PLANT)
+            self._write(GENERATOR, values)
+            for i in inst.values():
+                i.exit_init()
+            values = {name: self._read(name) for name in inst}
+            rows.append((0.0, values))
+            self._write(GENERATOR, values)
+            self._write(PLANT, values)
+            t_loop0 = _time.perf_counter()
+            cpu0 = _time.process_time()
+            fallen_idx = self.rec_names[(PLANT, "Boolean")].index("fallen")
+            for k in range(n_steps):
+                t = k * h
+                for ev in events:
+                    ev(self, k, t)
+                gen.do_step(t, h)
+                plant.do_step(t, h)
+                values = {GENERATOR: self._read(GENERATOR), PLANT: self._read(PLANT)}
+                rows.append(((k + 1) * h, values))
+                if fell_at is None and values[PLANT]["Boolean"][fallen_idx]:
+                    fell_at = (k + 1) * h
+                if fell_at is not None and (k + 1) * h >= fell_at + self.after_fall - 1e-9:
+                    break
+                self._write(GENERATOR, values)
+                self._write(PLANT, values)
+        except FmuError as e:
+            error = str(e)
+        t_end = _time.perf_counter()
+        cpu_loop = _time.process_time() - cpu0
+        for i in (plant, gen):
+            i.close()
+        if not rows:
+            raise FmuError(error or "no result")
+        result = self._result(rows)
+        sim = rows[-1][0]
+        result.meta.update(master="mj_cosim", step=h, stop=stop, simulated=sim, error=error, fell_at=fell_at,
+                           wall_loop=t_end - t_loop0, wall_total=t_end - t_wall0, cpu_loop=cpu_loop,
+                           measured_positions=self.measured_positions,
+                           params={k: dict(v) for k, v in self.params.items()})
+        return result
+
+    # ---- transfers ------------------------------------------------------------------------
+    def _blocks(self, inst):
+        self.rec_names = {}
+        self.rec_blocks = {}
+        for name, fmu in self.fmus.items():
+            for kind, names in recorded_outputs(fmu).items():
+                self.rec_names[(name, kind)] = names
+                self.rec_blocks[(name, kind)] = inst[name].block(names, kind)
+        self.targets = {}
+        for c in self.connections:
+            key = (c.target, c.type)
+            src = self.rec_names[(c.source, c.type)]
+            self.targets.setdefault(key, []).append(((c.source, c.type), src.index(c.source_var), c.target_var))
+        self.target_blocks = {key: inst[key[0]].block([t[2] for t in items], key[1])
+                              for key, items in self.targets.items()}
+        # generator inputs that carry a measured normal force (for the clamp)
+        self.clamp = {}
+        for key, items in self.targets.items():
+            idx = [j for j, (_, _, var) in enumerate(items) if var.endswith(".measured.force.z")]
+            if idx and key[0] == GENERATOR and CLAMP_NEGATIVE_NORMAL_FORCE:
+                self.clamp[key] = idx
+
+    def _read(self, name):
+        return {kind: self.rec_blocks[(name, kind)].get() for kind in ("Real", "Integer", "Boolean")}
+
+    def _write(self, name, values):
+        for kind in ("Real", "Integer", "Boolean"):
+            key = (name, kind)
+            if key in self.targets:
+                out = [values[src[0]][src[1]][i] for src, i, _ in self.targets[key]]
+                for j in self.clamp.get(key, ()):
+                    if out[j] < 0.0:
+                        out[j] = 0.0
+                self.target_blocks[key].set(out)
+
+    def _result(self, rows):
+        cols = {"time": np.array([r[0] for r in rows])}
+        for name in (GENERATOR, PLANT):
+            for kind in ("Real", "Integer", "Boolean"):
+                names = self.rec_names[(name, kind)]
+                if not names:
+                    continue
+                data = np.array([r[1][name][kind] for r in rows], dtype=float)
+                for j, var in enumerate(names):
+                    cols[f"{name}.{var}"] = data[:, j]
+        return Result(cols)
+
+
+def simulate(stop, generator_params=None, plant_params=None, **kwargs):
+    """One co-simulation (see :class:`Master`)."""
+    events = kwargs.pop("events", ())
+    return Master(generator_params, plant_params, **kwargs).run(stop, events)
