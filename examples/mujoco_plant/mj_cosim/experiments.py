@@ -45,6 +45,31 @@ PUSH_DURATION = 0.1
 SUCCESS_GOAL = 0.10  # [m] success: no fall and the final CoM within 10 cm of the goal
 
 
+_DEFAULT_PLAN_TEXT = None
+
+
+def use_default_plan_of(generator_fmu):
+    """Take the bundled default plan from the generator FMU's resources (a sweep worker
+    has the FMU, not this checkout)."""
+    import zipfile
+
+    global _DEFAULT_PLAN_TEXT
+    with zipfile.ZipFile(generator_fmu) as z:
+        _DEFAULT_PLAN_TEXT = text = z.read("resources/default_plan.toml").decode()
+    # mcc_cosim.plan's writers take the contact polygons from the default plan file
+    original = getattr(_plan.load, "original", _plan.load)
+
+    def load(path=None):
+        return _plan.parse(text) if path is None else original(path)
+
+    load.original = original
+    _plan.load = load
+
+
+def default_plan():
+    return _plan.parse(_DEFAULT_PLAN_TEXT) if _DEFAULT_PLAN_TEXT is not None else _plan.load()
+
+
 def steps_text(*regions):
     return "; ".join(" ".join(repr(float(v)) for v in r) for r in regions)
 
@@ -60,7 +85,7 @@ class Scenario:
     notes: dict = field(default_factory=dict)
 
     def plan(self):
-        return _plan.parse(self.plan_text) if self.plan_text else _plan.load()
+        return _plan.parse(self.plan_text) if self.plan_text else default_plan()
 
     def gen_params(self):
         p = dict(self.generator_params)
@@ -75,7 +100,7 @@ def _stop(plan):
 
 
 def flat(sensing=True):
-    plan = _plan.load()
+    plan = default_plan()
     return Scenario("flat", "", {"terrain": 0}, _stop(plan), sensing)
 
 
@@ -94,7 +119,7 @@ def single_step(dz, sensing=True):
 
 
 def blocks(height, seed, sensing=True):
-    plan = _plan.load()
+    plan = default_plan()
     return Scenario("blocks", "", {"terrain": 2, "seed": int(seed), "blockHeight": float(height)},
                     _stop(plan), sensing, notes={"height": float(height), "seed": int(seed)})
 
@@ -232,9 +257,20 @@ def first_touch(res, g, t_start, t_end=math.inf):
     return float(t[after[0]]) if len(after) else None
 
 
-def landing_peaks(res, plan, window=0.2):
+def contacts_made(res, plan, after=0.1):
+    """Landings of the plan the run reached in which the landing limb touched the terrain
+    (from its swing phase's start until ``after`` s past the phase's end)."""
+    made = 0
+    for s in analysis.phase_spans(res):
+        for j, limb in plan.landings():
+            if j == s.phase and s.phase + 1 < len(plan.phases) and s.end < res.time[-1]:
+                made += first_touch(res, _plan.FMI[limb], s.start, s.end + after) is not None
+    return made
+
+
+def landing_peaks(res, plan, window=0.1):
     """Peak normal force [N] of each landing limb from its first touch in the landing phase
-    until ``window`` s later."""
+    until ``window`` s later (the impact, before much weight moves onto it)."""
     t = res.time
     peaks = []
     for s in analysis.phase_spans(res):
@@ -253,17 +289,18 @@ def landing_peaks(res, plan, window=0.2):
 
 
 def early_force(res, plan, phase):
-    """For the landing that ends ``phase``: the largest normal force of the landing limb
-    between its first touch and the planned end of the phase (its start in this run plus
-    the nominal duration), and how long before the planned end it touched."""
+    """For the landing that ends ``phase``: the largest normal force [N] of the landing
+    limb between its first touch and the planned end of the phase (its start in this run
+    plus the nominal duration), the impulse of that force [N.s] over the same interval and
+    how long before the planned end it touched [s]."""
     t = res.time
     span = [s for s in analysis.phase_spans(res) if s.phase == phase]
     if not span:
-        return math.nan, math.nan
+        return math.nan, math.nan, math.nan
     start = span[0].start
     planned_end = start + plan.phases[phase].duration
     limbs = [lb for j, lb in plan.landings() if j == phase]
-    worst, lead = 0.0, math.nan
+    worst, lead, impulse = 0.0, math.nan, 0.0
     for limb in limbs:
         g = _plan.FMI[limb]
         t0 = first_touch(res, g, start, planned_end + 0.5)
@@ -272,8 +309,10 @@ def early_force(res, plan, phase):
         lead = planned_end - t0
         w = (t >= t0) & (t <= planned_end)
         if w.any():
-            worst = max(worst, float(res.plant(f"{g}.force.z")[w].max()))
-    return worst, lead
+            fz = res.plant(f"{g}.force.z")[w]
+            worst = max(worst, float(fz.max()))
+            impulse += float(np.sum(np.maximum(fz, 0.0))) * STEP
+    return worst, impulse, lead
 
 
 def metrics(sc, res):
@@ -311,7 +350,7 @@ def metrics(sc, res):
         "com_err_max": float(err[upto].max()),
         "com_err_xy_rms": float(np.sqrt(np.mean(err_xy[upto] ** 2))),
         "contacts_planned": len(plan.landings()),
-        "contacts_made": int(sum(1 for x in lands if x.detected and x.touching)),
+        "contacts_made": contacts_made(res, plan),
         "missed": int(res.gen("missedContacts")[-1]),
         "timing_shift_total": float(res.gen("timingShift")[-1]),
         "max_abs_shift": float(max((abs(s) for _, _, s in shifts), default=0.0)),
@@ -331,7 +370,8 @@ def metrics(sc, res):
             j = sc.notes[key]
             row[f"{key.split('_')[0]}_shift"] = float(dict((p, s) for p, _, s in shifts).get(j, math.nan))
             if key == "early_phase":
-                f, lead = early_force(res, plan, j)
+                f, impulse, lead = early_force(res, plan, j)
                 row["early_force_before_plan"] = f
+                row["early_impulse_before_plan"] = impulse
                 row["early_touch_lead"] = lead
     return row
