@@ -80,6 +80,9 @@ FOOT_MASS = 1.0
 HAND_MASS = 0.5
 FOOT_HALF = (0.12, 0.07, 0.01)  # sole box half sizes [m]
 ANKLE_HEIGHT = 0.08
+# reflected rotor inertia of a geared ankle drive [kg.m^2] (also keeps the stiff ankle
+# stable at the 1 ms step: without it the foot chatters on its edges)
+ANKLE_ARMATURE = 0.05
 HAND_RADIUS = 0.02
 # Hip / shoulder points in the torso frame (slide joints' zero): nominal standing posture
 # of the bundled plan (CoM 0.8 m above the soles, feet at y = +-0.1 m).
@@ -226,8 +229,8 @@ def build_mjcf(p, torso_pos, limb_q):
         for a, axis in zip("xyz", ("1 0 0", "0 1 0", "0 0 1"), strict=True):
             out.append(f'        <joint name="{limb}.s{a}" type="slide" axis="{axis}" pos="0 0 0"/>')
         if IS_FOOT[i]:
-            out.append(f'        <joint name="{limb}.pitch" type="hinge" axis="0 1 0" pos="0 0 {ANKLE_HEIGHT!r}"/>')
-            out.append(f'        <joint name="{limb}.roll" type="hinge" axis="1 0 0" pos="0 0 {ANKLE_HEIGHT!r}"/>')
+            out.append(f'        <joint name="{limb}.pitch" type="hinge" axis="0 1 0" pos="0 0 {ANKLE_HEIGHT!r}" armature="{ANKLE_ARMATURE!r}"/>')
+            out.append(f'        <joint name="{limb}.roll" type="hinge" axis="1 0 0" pos="0 0 {ANKLE_HEIGHT!r}" armature="{ANKLE_ARMATURE!r}"/>')
             fx, fy, fz = FOOT_HALF
             out.append(f'        <geom name="{limb}Geom" type="box" size="{fx!r} {fy!r} {fz!r}" pos="0 0 {fz!r}" '
                        f'mass="{FOOT_MASS!r}" contype="0" conaffinity="1"/>')

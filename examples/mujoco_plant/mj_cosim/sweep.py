@@ -17,7 +17,8 @@ one row (the task's parameters, ``status`` "ok"/"failed", ``error`` and the numb
 :func:`mj_cosim.experiments.metrics`). A plant that raises, an FMI call that fails or a
 worker process that dies becomes a failure row with its error; the sweep goes on. The
 table is rewritten (atomically) as rows arrive, and a rerun skips the rows already in it
-(``--retry-failed`` reruns the failed ones).
+that were computed with the same two FMUs (column ``fmus``; a rebuilt FMU reruns its
+rows; ``--retry-failed`` also reruns the failed ones).
 """
 
 import argparse
@@ -42,10 +43,25 @@ METRIC_FIELDS = {
     "timing_shift_total": float, "max_abs_shift": float, "landing_peak_median": float, "landing_peak_max": float,
     "cop_margin_min": float, "slips": int, "qp_failures": int, "early_shift": float, "late_shift": float,
     "early_force_before_plan": float, "early_impulse_before_plan": float, "early_touch_lead": float,
-    "wall": float, "cpu": float, "rtf_cpu": float, "measured_positions": bool, "worker": str,
+    "wall": float, "cpu": float, "rtf_cpu": float, "measured_positions": bool, "worker": str, "fmus": str,
 }
 FIELDS = {**TASK_FIELDS, **METRIC_FIELDS}
 _DEFAULT = {str: "", bool: False, int: -1, float: math.nan}
+
+
+def fmu_digest(generator_bytes, plant_bytes):
+    """Identifies the pair of FMUs a row was computed with: the files inside both archives
+    except modelDescription.xml (pythonfmu writes a new GUID and date into it on every
+    build; the code and the binaries are what matters)."""
+    import io
+
+    h = hashlib.sha256()
+    for data in (generator_bytes, plant_bytes):
+        with zipfile.ZipFile(io.BytesIO(data)) as z:
+            for name in sorted(z.namelist()):
+                if name != "modelDescription.xml":
+                    h.update(name.encode() + b"\0" + hashlib.sha256(z.read(name)).digest())
+    return h.hexdigest()[:16]
 
 
 def task_key(task):
@@ -179,18 +195,20 @@ def run(tasks, out, generator_path, plant_path, scheduler=None, workers=2, retry
     from dask import config as dask_config
     from distributed import Client, LocalCluster, as_completed
 
+    gen_bytes = Path(generator_path).read_bytes()
+    plant_bytes = Path(plant_path).read_bytes()
+    fmus = fmu_digest(gen_bytes, plant_bytes)
     rows = read_table(out)
-    done = {r["key"]: r for r in rows}
+    # a row is done when it was computed with these FMUs (a rebuilt plant reruns its rows)
+    done = {r["key"]: r for r in rows if r["fmus"] == fmus}
     todo = [t for t in tasks if t["key"] not in done or (retry_failed and done[t["key"]]["status"] != "ok")]
-    if retry_failed:
-        rows = [r for r in rows if not (r["status"] != "ok" and any(t["key"] == r["key"] for t in todo))]
+    redo = {t["key"] for t in todo}
+    rows = [r for r in rows if r["key"] not in redo]
     skipped = len(tasks) - len(todo)
     stats = {"tasks": len(tasks), "skipped": skipped, "ran": 0, "failed": 0, "wall": 0.0, "workers": 0}
     if not todo:
         log(f"sweep: all {len(tasks)} rows already in {out}")
         return rows, stats
-    gen_bytes = Path(generator_path).read_bytes()
-    plant_bytes = Path(plant_path).read_bytes()
     t0 = time.perf_counter()
     cluster = None
     # a task whose worker dies is not retried on another worker: it is a failure row
@@ -225,6 +243,7 @@ def run(tasks, out, generator_path, plant_path, scheduler=None, workers=2, retry
                 except Exception as e:  # noqa: BLE001 - e.g. KilledWorker: the process died
                     row = failure_row(task, f"{type(e).__name__}: {e} (the worker process died or the task "
                                             "could not run)")
+                row["fmus"] = fmus
                 rows.append(row)
                 stats["ran"] += 1
                 stats["failed"] += row["status"] != "ok"
