@@ -1,12 +1,14 @@
 """The main job: closed-loop co-simulation of MultiContactCoM.fmu with RobotPlant.fmu.
 
-    python examples/cosim/main_job.py [--rust-master EXE] [--plots DIR] [--out DIR]
+    python examples/cosim/main_job.py [--rust-master EXE] [--out DIR] [--plots DIR] [--summary FILE]
 
 (``bash .ci/main-job`` installs what is needed, builds both FMUs and the Rust master, then
 runs this.) Scenario 2 (the default plan on seeded random 1 cm blocks) with the Rust
 master (speed, CSV) and the fmpy loop (speed, same numbers); scenarios 1, 3 with fmpy;
 scenario 4 (20 seeds) with the Rust master. Writes the CSV results to target/cosim/,
-the PNG plots to docs/plots/ and prints a summary.
+the PNG plots to target/cosim/plots/ and the summary to target/cosim/summary.txt (never
+into the checkout), and prints the summary. ``bash .ci/refresh-plots`` runs it with
+``--plots docs/plots --summary docs/plots/summary.txt`` to refresh the committed plots.
 """
 
 import argparse
@@ -50,12 +52,14 @@ def fmt_shifts(shifts):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rust-master", default=str(paths.RUST_MASTER))
-    ap.add_argument("--plots", default=str(paths.PLOTS_DIR))
     ap.add_argument("--out", default=str(paths.OUT_DIR))
+    ap.add_argument("--plots", default=None, help="plot folder (default OUT/plots)")
+    ap.add_argument("--summary", default=None, help="summary file (default OUT/summary.txt)")
     ap.add_argument("--seed", type=int, default=1, help="terrain seed of scenario 2")
     args = ap.parse_args(argv)
     out = Path(args.out)
-    plot_dir = Path(args.plots)
+    plot_dir = Path(args.plots) if args.plots else out / "plots"
+    summary = Path(args.summary) if args.summary else out / "summary.txt"
     out.mkdir(parents=True, exist_ok=True)
     plot_dir.mkdir(parents=True, exist_ok=True)
     exe = Path(args.rust_master)
@@ -170,9 +174,9 @@ def main(argv=None):
         f"{max(s['total_shift'] for s in summaries.values()):+.3f} s")
     plots.sweep(summaries, plot_dir / "scenario4_sweep.png",
                 f"Scenario 4: 20 terrain seeds, {ok}/20 succeed")
-    (plot_dir / "summary.txt").write_text("\n".join(lines) + "\n")
+    summary.write_text("\n".join(lines) + "\n")
     say()
-    say(f"CSV in {out}, plots in {plot_dir}")
+    say(f"CSV in {out}, plots in {plot_dir}, summary in {summary}")
     return 0 if (s2["success"] and s1["success"] and ok == len(summaries)) else 1
 
 
