@@ -161,7 +161,8 @@ def read_table(path):
 
     if not Path(path).is_file():
         return []
-    return pq.read_table(path).to_pylist()
+    # rows of an older layout get the missing columns' defaults
+    return [row_of({}, r) for r in pq.read_table(path).to_pylist()]
 
 
 def write_table(path, rows):
