@@ -22,7 +22,7 @@ DEFAULT_DEST = Path(os.environ.get("CARGO_TARGET_DIR") or REPO / "target") / "fm
 sys.path.insert(0, str(PLANT_DIR))
 sys.path.insert(0, str(HERE))
 
-from build_plant import add_initial_unknowns  # noqa: E402
+from build_plant import add_initial_unknowns
 
 
 def build(dest=DEFAULT_DEST):

@@ -19,9 +19,9 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from mj_cosim import experiments as E  # noqa: E402
-from mj_cosim import master, paths, plots, sweep  # noqa: E402
-from mcc_cosim.exit import exit_now  # noqa: E402
+from mcc_cosim.exit import exit_now
+from mj_cosim import experiments as E
+from mj_cosim import master, paths, plots, sweep
 
 PUSH_IMPULSES = tuple(range(4, 42, 2))
 
@@ -111,7 +111,7 @@ def main(argv=None):
         r2[sensing] = E.metrics(sc, res2[sensing])
     on, off = r2[True], r2[False]
     for name, r in (("on ", on), ("off", off)):
-        say(f"sensing {name}: fallen {r['fallen']}{' at %.2f s' % r['fell_at'] if r['fallen'] else ''}, tilt max "
+        say(f"sensing {name}: fallen {r['fallen']}{f' at {r["fell_at"]:.2f} s' if r['fallen'] else ''}, tilt max "
             f"{r['tilt_max_deg']:.2f} deg, CoM error max {100 * r['com_err_xy_max']:.2f} cm, early foot before its "
             f"planned landing: peak {r['early_force_before_plan']:.0f} N, impulse "
             f"{r['early_impulse_before_plan']:.1f} N.s; shifts early {r['early_shift']:+.3f} s late "

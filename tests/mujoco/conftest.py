@@ -14,8 +14,8 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "examples" / "mujoco_plant"))
 sys.path.insert(0, str(REPO / "examples" / "plant"))
 
-from mj_cosim import experiments, master, paths  # noqa: E402
-from mcc_cosim.exit import exit_now  # noqa: E402
+from mcc_cosim.exit import exit_now
+from mj_cosim import experiments, master, paths
 
 _STATUS = {}
 

@@ -5,7 +5,6 @@ import pytest
 from mcc_cosim import connections as base
 from mcc_cosim.model import Fmu
 from mcc_cosim.paths import GENERATOR, PLANT
-
 from mj_cosim import connections, master
 from mj_cosim.paths import CONNECTIONS_CSV
 

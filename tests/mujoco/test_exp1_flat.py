@@ -3,7 +3,6 @@ flat floor with the MuJoCo plant, timing adjustment on."""
 
 import numpy as np
 import pytest
-
 from mj_cosim import experiments as E
 
 

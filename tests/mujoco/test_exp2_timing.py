@@ -2,7 +2,6 @@
 robot keeps its balance; without it the plant punishes the early and the late contact."""
 
 import pytest
-
 from conftest import simulate
 from mj_cosim import experiments as E
 

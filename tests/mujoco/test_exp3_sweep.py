@@ -3,7 +3,6 @@
 and a dying worker process become failure rows, a rerun skips the rows already there."""
 
 import pytest
-
 from mj_cosim import sweep
 
 SEEDS = (1, 2, 3, 4)
@@ -20,7 +19,7 @@ def swept(tmp_path_factory, fmus):
 
 
 def test_one_row_per_task_in_the_parquet_table(swept):
-    out, tasks, rows, stats = swept
+    out, tasks, _, stats = swept
     table = sweep.read_table(out)
     assert sorted(r["key"] for r in table) == sorted([t["key"] for t in tasks] + ["test/raise", "test/die"])
     assert stats == {**stats, "tasks": 10, "ran": 10, "skipped": 0, "failed": 2, "workers": 2}
@@ -62,6 +61,6 @@ def test_no_fall_without_timing_adjustment_on_1cm_blocks(swept):
 
 def test_rerun_skips_the_rows_already_in_the_table(swept, fmus):
     out, tasks, _, _ = swept
-    rows, stats = sweep.run(tasks, out, *fmus, workers=2, progress=False, log=lambda s: None)
+    _, stats = sweep.run(tasks, out, *fmus, workers=2, progress=False, log=lambda s: None)
     assert stats["ran"] == 0 and stats["skipped"] == len(tasks)
     assert len(sweep.read_table(out)) == len(tasks) + 2

@@ -4,7 +4,6 @@ robot, with timing adjustment on and off. The largest impulse survived is measur
 push sweep (``run_experiments.py --pushes``), not here."""
 
 import pytest
-
 from conftest import simulate
 from mj_cosim import experiments as E
 

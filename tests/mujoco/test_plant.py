@@ -4,13 +4,12 @@ terrain geoms against the kinematic plant's height map, the fall criterion, erro
 import math
 import random
 
+import mjplant_robot as mr
 import mujoco
 import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 from mcc_cosim.model import Fmu, FmuError, Instance
-
-import mjplant_robot as mr
 from robot_plant import Terrain
 
 LIMBS = mr.LIMBS
@@ -138,7 +137,7 @@ def _ray_height(m, d, x, y):
 ])
 def test_terrain_geoms_are_the_kinematic_plants_height_map(params):
     p = mr.Params(**params)
-    xml, terrain, base = mr.build_mjcf(p, (0.0, 0.0, 0.8), np.zeros((4, 3)))
+    xml, _, _ = mr.build_mjcf(p, (0.0, 0.0, 0.8), np.zeros((4, 3)))
     ref = Terrain(p.terrain, p.steps, p.seed, p.blockSize, p.blockHeight, p.blockFill, p.blocksStartX)
     m = mujoco.MjModel.from_xml_string(xml)
     d = mujoco.MjData(m)

@@ -327,7 +327,6 @@ def metrics(sc, res):
     fallen = bool(res.plant("fallen")[-1] > 0.5)
     # before a fall (the numbers after it describe the fall, not the walk)
     upto = t <= (meta["fell_at"] if meta.get("fell_at") else t[-1])
-    lands = analysis.landings(res, plan)
     shifts = analysis.timing_shifts(res, plan)
     margins = cop_margins(res, plan)
     peaks = landing_peaks(res, plan)
@@ -368,7 +367,7 @@ def metrics(sc, res):
     for key in ("early_phase", "late_phase"):
         if key in sc.notes:
             j = sc.notes[key]
-            row[f"{key.split('_')[0]}_shift"] = float(dict((p, s) for p, _, s in shifts).get(j, math.nan))
+            row[f"{key.split('_')[0]}_shift"] = float({p: s for p, _, s in shifts}.get(j, math.nan))
             if key == "early_phase":
                 f, impulse, lead = early_force(res, plan, j)
                 row["early_force_before_plan"] = f

@@ -161,8 +161,7 @@ class Master:
             if key in self.targets:
                 out = [values[src[0]][src[1]][i] for src, i, _ in self.targets[key]]
                 for j in self.clamp.get(key, ()):
-                    if out[j] < 0.0:
-                        out[j] = 0.0
+                    out[j] = max(out[j], 0.0)
                 self.target_blocks[key].set(out)
 
     def _result(self, rows):

@@ -5,12 +5,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import math  # noqa: E402
+import math
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from . import experiments as E  # noqa: E402
+from . import experiments as E
 
 ON, OFF = "tab:blue", "tab:red"
 
@@ -35,7 +35,7 @@ def flat(res, plan, path):
     ax2 = ax[1].twinx()
     lh = E.landed_heights(res, plan)
     for j, limb, zg, zm in lh:
-        k = int(np.searchsorted(t, [s.end for s in E.analysis.phase_spans(res) if s.phase == j][0]))
+        k = int(np.searchsorted(t, next(s.end for s in E.analysis.phase_spans(res) if s.phase == j)))
         ax2.plot(t[min(k, len(t) - 1)], 1000 * zg, "v", color="tab:purple", ms=5)
         ax2.plot(t[min(k, len(t) - 1)], 1000 * zm, "o", color="tab:green", ms=3)
     ax2.plot([], [], "v", color="tab:purple", label="generator's landed contact height")
