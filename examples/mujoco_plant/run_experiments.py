@@ -18,6 +18,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent / "cosim"))
 
 from mcc_cosim.exit import exit_now
 from mj_cosim import experiments as E

@@ -13,6 +13,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "examples" / "mujoco_plant"))
 sys.path.insert(0, str(REPO / "examples" / "plant"))
+sys.path.insert(0, str(REPO / "examples" / "cosim"))
 
 from mcc_cosim.exit import exit_now
 from mj_cosim import experiments, master, paths

@@ -215,7 +215,8 @@ def run(tasks, out, generator_path, plant_path, scheduler=None, workers=2, retry
     # a task whose worker dies is not retried on another worker: it is a failure row
     with dask_config.set({"distributed.scheduler.allowed-failures": 0}):
         if scheduler:
-            client = Client(scheduler)
+            client = Client(scheduler, timeout=30)
+            client.wait_for_workers(1, timeout=120)
         else:
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                    dashboard_address=None)
