@@ -10,7 +10,6 @@ import time
 from pathlib import Path
 
 import pytest
-
 from mj_cosim import sweep
 
 DASK = Path(sys.executable).parent / "dask"
@@ -44,7 +43,7 @@ def test_sweep_on_an_existing_cluster(tmp_path, fmus):
                                    "--no-dashboard"], cwd=tmp_path, env=env, stdout=log, stderr=log)
         tasks = sweep.make_tasks("push", impulses=(8.0,), directions=(1.0,))
         out = tmp_path / "push.parquet"
-        rows, stats = sweep.run(tasks, out, *fmus, scheduler=address, progress=False, log=lambda s: None)
+        _, stats = sweep.run(tasks, out, *fmus, scheduler=address, progress=False, log=lambda s: None)
         assert stats["workers"] == 1 and stats["ran"] == 2 and stats["failed"] == 0
         table = sweep.read_table(out)
         assert sorted(r["key"] for r in table) == sorted(t["key"] for t in tasks)
