@@ -122,7 +122,7 @@ def main(argv=None):
         f"{off['early_force_before_plan'] - on['early_force_before_plan']:+.0f} N, impulse "
         f"{ratio(off['early_impulse_before_plan'], on['early_impulse_before_plan']):.1f}x")
     plots.pair(res2[True], res2[False], plot_dir / "mujoco_exp2_scenario1.png",
-               "Experiment 2: scenario-1 terrain with and without timing adjustment", foot=None)
+               "Experiment 2: scenario-1 terrain with and without timing adjustment")
     ok &= not on["fallen"] and not on["error"]
     tasks = sweep.make_tasks("single_step", dzs=E.SINGLE_STEP_HEIGHTS)
     rows, _ = sweep.run(tasks, out / "single_step.parquet", gen_fmu, plant_fmu, a.scheduler, a.workers,

@@ -51,30 +51,31 @@ def flat(res, plan, path):
     for a in ax:
         a.grid(alpha=0.3)
     note = "" if res.meta.get("measured_positions") else \
-        " (generator without measured-position inputs: landed heights from its own references)"
+        "\n(generator without measured-position inputs: landed heights from its own references)"
     _save(fig, path, "Experiment 1: default plan on a flat floor, MuJoCo plant" + note)
 
 
-def pair(res_on, res_off, path, title, foot=None):
-    """A run with timing adjustment beside the same run without: tilt, CoM error, normal
-    force of ``foot`` (or of both feet)."""
-    fig, ax = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
+def pair(res_on, res_off, path, title):
+    """A run with timing adjustment beside the same run without: tilt, CoM error and each
+    foot's measured normal force with its reference."""
+    fig, ax = plt.subplots(4, 1, figsize=(11, 9.5), sharex=True, gridspec_kw={"height_ratios": [1, 1, 1.2, 1.2]})
     for res, color, label in ((res_on, ON, "contactSensing = true"), (res_off, OFF, "contactSensing = false")):
         t = res.time
         ax[0].plot(t, np.degrees(res.plant("torso.tilt")), color=color, lw=0.9, label=label)
         err = np.hypot(res.plant("com.x") - res.gen("com.x"), res.plant("com.y") - res.gen("com.y"))
         ax[1].plot(t, 100 * err, color=color, lw=0.9)
-        for g, ls in (((foot, "-"),) if foot else (("leftFoot", "-"), ("rightFoot", ":"))):
-            ax[2].plot(t, res.plant(f"{g}.force.z"), color=color, lw=0.7, ls=ls)
-            ax[2].plot(t, res.gen(f"{g}.force.z"), color=color, lw=0.5, ls="--", alpha=0.6)
+        for a, g in ((ax[2], "leftFoot"), (ax[3], "rightFoot")):
+            a.plot(t, res.plant(f"{g}.force.z"), color=color, lw=0.8)
+            a.plot(t, res.gen(f"{g}.force.z"), color=color, lw=0.7, ls="--", alpha=0.7)
         if res.meta.get("fell_at"):
             for a in ax:
                 a.axvline(res.meta["fell_at"], color=color, lw=0.6, ls="-.")
     ax[0].set_ylabel("torso tilt [deg]")
     ax[0].legend(fontsize=8, loc="upper left")
     ax[1].set_ylabel("CoM error x/y [cm]")
-    ax[2].set_ylabel(f"{foot or 'feet'} normal force [N]\n(dashed: reference)")
-    ax[2].set_xlabel("time [s]   (dash-dot: fall)")
+    ax[2].set_ylabel("left foot f_z [N]")
+    ax[3].set_ylabel("right foot f_z [N]")
+    ax[3].set_xlabel("time [s]   (solid: measured, dashed: the generator's reference; dash-dot: fall)")
     for a in ax:
         a.grid(alpha=0.3)
     _save(fig, path, title)
