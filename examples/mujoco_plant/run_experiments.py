@@ -27,6 +27,10 @@ from mj_cosim import master, paths, plots, sweep
 PUSH_IMPULSES = tuple(range(4, 42, 2))
 
 
+def fell_text(r):
+    return f" at {r['fell_at']:.2f} s" if r["fallen"] else ""
+
+
 def ratio(a, b):
     return a / b if b > 0 else math.inf
 
@@ -112,7 +116,7 @@ def main(argv=None):
         r2[sensing] = E.metrics(sc, res2[sensing])
     on, off = r2[True], r2[False]
     for name, r in (("on ", on), ("off", off)):
-        say(f"sensing {name}: fallen {r['fallen']}{f' at {r["fell_at"]:.2f} s' if r['fallen'] else ''}, tilt max "
+        say(f"sensing {name}: fallen {r['fallen']}{fell_text(r)}, tilt max "
             f"{r['tilt_max_deg']:.2f} deg, CoM error max {100 * r['com_err_xy_max']:.2f} cm, early foot before its "
             f"planned landing: peak {r['early_force_before_plan']:.0f} N, impulse "
             f"{r['early_impulse_before_plan']:.1f} N.s; shifts early {r['early_shift']:+.3f} s late "
