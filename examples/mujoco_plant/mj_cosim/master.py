@@ -67,7 +67,9 @@ class Master:
 
     def run(self, stop, events=()):
         """Simulate [0, stop]; return a :class:`mcc_cosim.results.Result` whose ``meta``
-        has ``error`` (None or the failing call's message), ``fell_at``, wall times."""
+        has ``error`` (None or the failing call's message), ``fell_at``, wall and CPU times
+        of the loop and ``step_wall``, the wall time of every communication step (both
+        doSteps and the transfers) [s]."""
         h = self.step
         n_steps = round(stop / h)
         t_wall0 = _time.perf_counter()
@@ -79,6 +81,7 @@ class Master:
         fell_at = None
         t_loop0 = t_wall0
         cpu0 = _time.process_time()
+        stamps = []
         try:
             for name, i in inst.items():
                 i.setup(0.0, n_steps * h)
@@ -99,7 +102,9 @@ class Master:
             self._write(PLANT, values)
             t_loop0 = _time.perf_counter()
             cpu0 = _time.process_time()
+            stamps = [t_loop0]
             fallen_idx = self.rec_names[(PLANT, "Boolean")].index("fallen")
+            clock = _time.perf_counter
             for k in range(n_steps):
                 t = k * h
                 for ev in events:
@@ -114,6 +119,7 @@ class Master:
                     break
                 self._write(GENERATOR, values)
                 self._write(PLANT, values)
+                stamps.append(clock())
         except FmuError as e:
             error = str(e)
         t_end = _time.perf_counter()
@@ -127,6 +133,7 @@ class Master:
         result.meta.update(master="mj_cosim", step=h, stop=stop, simulated=sim, error=error, fell_at=fell_at,
                            wall_loop=t_end - t_loop0, wall_total=t_end - t_wall0, cpu_loop=cpu_loop,
                            measured_positions=self.measured_positions,
+                           step_wall=np.diff(np.array(stamps)) if len(stamps) > 1 else np.zeros(0),
                            params={k: dict(v) for k, v in self.params.items()})
         return result
 
