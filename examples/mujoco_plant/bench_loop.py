@@ -49,7 +49,7 @@ def main(argv=None):
         rtf_cpu.append(m["simulated"] / m["cpu_loop"])
     dt = np.concatenate(steps) * 1e6
     h = sc.stop / len(steps[0]) * 1e6
-    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
     print(f"Measured {now} on {cpu_name()} ({os.cpu_count()} cores), Python {platform.python_version()}, "
           f"load average before {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, after "
           f"{' '.join(f'{v:.2f}' for v in os.getloadavg())}; `python examples/mujoco_plant/bench_loop.py "
