@@ -152,7 +152,8 @@ class Master:
             self.targets.setdefault(key, []).append(((c.source, c.type), src.index(c.source_var), c.target_var))
         self.target_blocks = {key: inst[key[0]].block([t[2] for t in items], key[1])
                               for key, items in self.targets.items()}
-        # generator inputs that carry a measured normal force (for the clamp)
+        # TODO(remove when the generator accepts negative normal forces): generator inputs
+        # that carry a measured normal force, clamped at 0 in _write
         self.clamp = {}
         for key, items in self.targets.items():
             idx = [j for j, (_, _, var) in enumerate(items) if var.endswith(".measured.force.z")]
@@ -167,6 +168,7 @@ class Master:
             key = (name, kind)
             if key in self.targets:
                 out = [values[src[0]][src[1]][i] for src, i, _ in self.targets[key]]
+                # TODO(remove when the generator accepts negative normal forces)
                 for j in self.clamp.get(key, ()):
                     out[j] = max(out[j], 0.0)
                 self.target_blocks[key].set(out)
