@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{ebb5dff8-4d93-72c6-c10a-b6dbfa7ddc04}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{d096e36b-f489-0757-ec0e-62fb81cb61d0}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MultiContactCoM" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -39,19 +39,19 @@
   <DefaultExperiment startTime="0.0" stopTime="28.85" stepSize="0.005"/>
   <ModelVariables>
     <!-- index 1 -->
-    <ScalarVariable name="mass" valueReference="1" description="Total robot mass m (fixed)." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mass" valueReference="1" description="Total robot mass m, 1 to 1000 kg (fixed)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" start="65.0"/>
     </ScalarVariable>
     <!-- index 2 -->
-    <ScalarVariable name="gravity" valueReference="2" description="Gravity g (fixed)." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gravity" valueReference="2" description="Gravity g, 1 to 30 m/s2 (fixed)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" start="9.8"/>
     </ScalarVariable>
     <!-- index 3 -->
-    <ScalarVariable name="dt" valueReference="3" description="Control period DeltaT of the internal control cycles (fixed); cycles run on the grid startTime + k*dt." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="dt" valueReference="3" description="Control period DeltaT of the internal control cycles, in (0, 0.1] s (fixed); cycles run on the grid startTime + k*dt." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.005"/>
     </ScalarVariable>
     <!-- index 4 -->
-    <ScalarVariable name="previewTime" valueReference="4" description="Preview time T_p = F*dt of the long-term window (fixed); must be an integer multiple (&gt;= 2) of dt." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="previewTime" valueReference="4" description="Preview time T_p = F*dt of the long-term window (fixed): an integer multiple of dt, 2 to 100000 periods." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="1.6"/>
     </ScalarVariable>
     <!-- index 5 -->
@@ -67,35 +67,35 @@
       <Real start="0.985"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="angularMomentumRate.x" valueReference="8" description="Constant angular-momentum-rate term sigma_x of eq. 15 (tunable)." causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="sigma.x" valueReference="8" description="Constant moment term sigma_x of eq. 14-16 (sigma = -dL/dt + internal-force and contact moments, eq. 15), |sigma| &lt;= 0.5 m * mass * gravity; it shifts the representative point u of eq. 17; the limb wrenches keep dL/dt = 0 (tunable)." causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="angularMomentumRate.y" valueReference="9" description="Constant angular-momentum-rate term sigma_y of eq. 15 (tunable)." causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="sigma.y" valueReference="9" description="Constant moment term sigma_y of eq. 14-16 (sigma = -dL/dt + internal-force and contact moments, eq. 15), |sigma| &lt;= 0.5 m * mass * gravity; it shifts the representative point u of eq. 17; the limb wrenches keep dL/dt = 0 (tunable)." causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="minPendulumHeight" valueReference="10" description="Smallest accepted virtual pendulum height (fixed)." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="minPendulumHeight" valueReference="10" description="Smallest accepted virtual pendulum height z_G - sum(alpha p_z) of eq. 18, 0.01 to 1 m (fixed)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.05"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="contactThreshold" valueReference="11" description="Normal force above which a limb counts as in contact (tunable)." causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="contactThreshold" valueReference="11" description="Normal force above which a limb counts as in contact, &gt; 0 and at most mass * gravity (tunable)." causality="parameter" variability="tunable" initial="exact">
       <Real unit="N" start="7.9625"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="contactDebounce" valueReference="12" description="Consecutive control cycles above contactThreshold before a contact is accepted (tunable)." causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="contactDebounce" valueReference="12" description="Consecutive control cycles above contactThreshold that confirm a contact, 0 to 1000; a landing is taken at the first of them (tunable)." causality="parameter" variability="tunable" initial="exact">
       <Integer start="2"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="timingMargin" valueReference="13" description="Largest shortening or extension of a phase by the contact-timing adjustment (tunable)." causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="timingMargin" valueReference="13" description="Largest shortening or extension of a phase by the contact-timing adjustment, 0 to 2 s (tunable)." causality="parameter" variability="tunable" initial="exact">
       <Real unit="s" start="0.2"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="landingSpeed" valueReference="14" description="Speed of the swing limb along the surface normal during the acceptable landing time (tunable)." causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="landingSpeed" valueReference="14" description="Speed of the swing limb along the surface normal during the acceptable landing time, 0.01 to 2 m/s (tunable)." causality="parameter" variability="tunable" initial="exact">
       <Real unit="m/s" start="0.2"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="friction" valueReference="15" description="Friction coefficient mu of the friction pyramids (tunable)." causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="friction" valueReference="15" description="Friction coefficient mu of the friction pyramids, 0.05 to 2; contact slopes up to atan(mu) are accepted (tunable)." causality="parameter" variability="tunable" initial="exact">
       <Real start="0.7"/>
     </ScalarVariable>
     <!-- index 16 -->
@@ -103,525 +103,568 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="plan" valueReference="17" description="Contact plan: a path to a plan TOML file or the TOML text itself (text when it contains a newline or &apos;=&apos;); empty = resources/default_plan.toml. Setting it between steps replans online; on error the old plan keeps running (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <String start=""/>
+    <ScalarVariable name="measuredPositionsConnected" valueReference="18" description="true: the &lt;limb&gt;.measured.position inputs carry the plant&apos;s limb positions, and a landed contact and the CoM-height correction use the measured position at the onset of the contact; false: the limb&apos;s reference position (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 18 -->
+    <ScalarVariable name="plan" valueReference="17" description="Contact plan: the TOML text itself when the value contains a line break, else a path or file: URI of a plan file (a regular file of at most 16 MiB); empty = resources/default_plan.toml. Setting it between steps replans online; on error the old plan keeps running (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- index 19 -->
     <ScalarVariable name="leftFoot.measured.force.x" valueReference="100" description="Measured contact force of the left foot (world frame), x." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 19 -->
+    <!-- index 20 -->
     <ScalarVariable name="leftFoot.measured.force.y" valueReference="101" description="Measured contact force of the left foot (world frame), y." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 20 -->
+    <!-- index 21 -->
     <ScalarVariable name="leftFoot.measured.force.z" valueReference="102" description="Measured contact force of the left foot (world frame), z." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 21 -->
+    <!-- index 22 -->
     <ScalarVariable name="leftFoot.measured.moment.x" valueReference="103" description="Measured contact moment of the left foot about its contact position (world frame), x." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 22 -->
+    <!-- index 23 -->
     <ScalarVariable name="leftFoot.measured.moment.y" valueReference="104" description="Measured contact moment of the left foot about its contact position (world frame), y." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 23 -->
+    <!-- index 24 -->
     <ScalarVariable name="leftFoot.measured.moment.z" valueReference="105" description="Measured contact moment of the left foot about its contact position (world frame), z." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 24 -->
+    <!-- index 25 -->
     <ScalarVariable name="rightFoot.measured.force.x" valueReference="106" description="Measured contact force of the right foot (world frame), x." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 25 -->
+    <!-- index 26 -->
     <ScalarVariable name="rightFoot.measured.force.y" valueReference="107" description="Measured contact force of the right foot (world frame), y." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 26 -->
+    <!-- index 27 -->
     <ScalarVariable name="rightFoot.measured.force.z" valueReference="108" description="Measured contact force of the right foot (world frame), z." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 27 -->
+    <!-- index 28 -->
     <ScalarVariable name="rightFoot.measured.moment.x" valueReference="109" description="Measured contact moment of the right foot about its contact position (world frame), x." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 28 -->
+    <!-- index 29 -->
     <ScalarVariable name="rightFoot.measured.moment.y" valueReference="110" description="Measured contact moment of the right foot about its contact position (world frame), y." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 29 -->
+    <!-- index 30 -->
     <ScalarVariable name="rightFoot.measured.moment.z" valueReference="111" description="Measured contact moment of the right foot about its contact position (world frame), z." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 30 -->
+    <!-- index 31 -->
     <ScalarVariable name="leftHand.measured.force.x" valueReference="112" description="Measured contact force of the left hand (world frame), x." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 31 -->
+    <!-- index 32 -->
     <ScalarVariable name="leftHand.measured.force.y" valueReference="113" description="Measured contact force of the left hand (world frame), y." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 32 -->
+    <!-- index 33 -->
     <ScalarVariable name="leftHand.measured.force.z" valueReference="114" description="Measured contact force of the left hand (world frame), z." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 33 -->
+    <!-- index 34 -->
     <ScalarVariable name="leftHand.measured.moment.x" valueReference="115" description="Measured contact moment of the left hand about its contact position (world frame), x." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 34 -->
+    <!-- index 35 -->
     <ScalarVariable name="leftHand.measured.moment.y" valueReference="116" description="Measured contact moment of the left hand about its contact position (world frame), y." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 35 -->
+    <!-- index 36 -->
     <ScalarVariable name="leftHand.measured.moment.z" valueReference="117" description="Measured contact moment of the left hand about its contact position (world frame), z." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 36 -->
+    <!-- index 37 -->
     <ScalarVariable name="rightHand.measured.force.x" valueReference="118" description="Measured contact force of the right hand (world frame), x." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 37 -->
+    <!-- index 38 -->
     <ScalarVariable name="rightHand.measured.force.y" valueReference="119" description="Measured contact force of the right hand (world frame), y." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 39 -->
     <ScalarVariable name="rightHand.measured.force.z" valueReference="120" description="Measured contact force of the right hand (world frame), z." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 40 -->
     <ScalarVariable name="rightHand.measured.moment.x" valueReference="121" description="Measured contact moment of the right hand about its contact position (world frame), x." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 41 -->
     <ScalarVariable name="rightHand.measured.moment.y" valueReference="122" description="Measured contact moment of the right hand about its contact position (world frame), y." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 41 -->
+    <!-- index 42 -->
     <ScalarVariable name="rightHand.measured.moment.z" valueReference="123" description="Measured contact moment of the right hand about its contact position (world frame), z." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 42 -->
-    <ScalarVariable name="modification.nextLandingOffset.x" valueReference="124" description="Offset added to the position of the next landing, x (absolute offset from the loaded plan)." causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="modification.nextLandingOffset.y" valueReference="125" description="Offset added to the position of the next landing, y (absolute offset from the loaded plan)." causality="input" variability="continuous">
+    <ScalarVariable name="modification.nextLandingOffset.x" valueReference="124" description="Offset added to the position of the next landing, x (absolute offset from the loaded plan; clamped to a horizontal norm of 0.5 m and |z| &lt;= 0.3 m)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="modification.nextLandingOffset.z" valueReference="126" description="Offset added to the position of the next landing, z (absolute offset from the loaded plan)." causality="input" variability="continuous">
+    <ScalarVariable name="modification.nextLandingOffset.y" valueReference="125" description="Offset added to the position of the next landing, y (absolute offset from the loaded plan; clamped to a horizontal norm of 0.5 m and |z| &lt;= 0.3 m)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 45 -->
+    <ScalarVariable name="modification.nextLandingOffset.z" valueReference="126" description="Offset added to the position of the next landing, z (absolute offset from the loaded plan; clamped to a horizontal norm of 0.5 m and |z| &lt;= 0.3 m)." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 46 -->
     <ScalarVariable name="modification.currentDurationChange" valueReference="127" description="Change of the current phase&apos;s duration (clamped to its min/max)." causality="input" variability="continuous">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 46 -->
+    <!-- index 47 -->
     <ScalarVariable name="modification.nextDurationChange" valueReference="128" description="Change of the next phase&apos;s duration (clamped to its min/max)." causality="input" variability="continuous">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 47 -->
-    <ScalarVariable name="modification.comHeightOffset" valueReference="129" description="Offset added to every CoM height waypoint from now on." causality="input" variability="continuous">
+    <!-- index 48 -->
+    <ScalarVariable name="modification.comHeightOffset" valueReference="129" description="Offset added to every CoM height waypoint from now on, at most +0.5 m and down to the offset that makes the plan&apos;s lowest virtual pendulum minPendulumHeight tall (refused outside)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index 48 -->
+    <!-- index 49 -->
+    <ScalarVariable name="leftFoot.measured.position.x" valueReference="130" description="Measured position of the left foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="leftFoot.measured.position.y" valueReference="131" description="Measured position of the left foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="leftFoot.measured.position.z" valueReference="132" description="Measured position of the left foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="rightFoot.measured.position.x" valueReference="133" description="Measured position of the right foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="rightFoot.measured.position.y" valueReference="134" description="Measured position of the right foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="rightFoot.measured.position.z" valueReference="135" description="Measured position of the right foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="leftHand.measured.position.x" valueReference="136" description="Measured position of the left hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="leftHand.measured.position.y" valueReference="137" description="Measured position of the left hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="leftHand.measured.position.z" valueReference="138" description="Measured position of the left hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="rightHand.measured.position.x" valueReference="139" description="Measured position of the right hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="rightHand.measured.position.y" valueReference="140" description="Measured position of the right hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="rightHand.measured.position.z" valueReference="141" description="Measured position of the right hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; used when measuredPositionsConnected." causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 61 -->
     <ScalarVariable name="com.x" valueReference="200" description="CoM position, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 49 -->
+    <!-- index 62 -->
     <ScalarVariable name="com.y" valueReference="201" description="CoM position, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 50 -->
+    <!-- index 63 -->
     <ScalarVariable name="com.z" valueReference="202" description="CoM position, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 64 -->
     <ScalarVariable name="comVel.x" valueReference="203" description="CoM velocity, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 52 -->
+    <!-- index 65 -->
     <ScalarVariable name="comVel.y" valueReference="204" description="CoM velocity, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 66 -->
     <ScalarVariable name="comVel.z" valueReference="205" description="CoM velocity, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 67 -->
     <ScalarVariable name="comAcc.x" valueReference="206" description="CoM acceleration, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 68 -->
     <ScalarVariable name="comAcc.y" valueReference="207" description="CoM acceleration, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 69 -->
     <ScalarVariable name="comAcc.z" valueReference="208" description="CoM acceleration, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 70 -->
     <ScalarVariable name="zmp.x" valueReference="209" description="Generated ZMP of the short-term trajectory (held over the next control cycle), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 71 -->
     <ScalarVariable name="zmp.y" valueReference="210" description="Generated ZMP of the short-term trajectory (held over the next control cycle), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 72 -->
     <ScalarVariable name="zmp.z" valueReference="211" description="Generated ZMP of the short-term trajectory (held over the next control cycle), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 60 -->
+    <!-- index 73 -->
     <ScalarVariable name="feasibleZmp.x" valueReference="230" description="Feasible ZMP realisable by the current contacts (QP force distribution; equals zmp when no QP was needed), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 61 -->
+    <!-- index 74 -->
     <ScalarVariable name="feasibleZmp.y" valueReference="231" description="Feasible ZMP realisable by the current contacts (QP force distribution; equals zmp when no QP was needed), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 62 -->
+    <!-- index 75 -->
     <ScalarVariable name="feasibleZmp.z" valueReference="232" description="Feasible ZMP realisable by the current contacts (QP force distribution; equals zmp when no QP was needed), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 63 -->
+    <!-- index 76 -->
     <ScalarVariable name="plannedZmp.x" valueReference="212" description="Planned ZMP (representative point of the plan), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 64 -->
+    <!-- index 77 -->
     <ScalarVariable name="plannedZmp.y" valueReference="213" description="Planned ZMP (representative point of the plan), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 65 -->
+    <!-- index 78 -->
     <ScalarVariable name="plannedZmp.z" valueReference="214" description="Planned ZMP (representative point of the plan), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 66 -->
+    <!-- index 79 -->
     <ScalarVariable name="omega.x" valueReference="215" description="Natural frequency omega of the virtual pendulum (eq. 18), x axis." causality="output" variability="continuous" initial="calculated">
       <Real unit="1/s"/>
     </ScalarVariable>
-    <!-- index 67 -->
+    <!-- index 80 -->
     <ScalarVariable name="omega.y" valueReference="216" description="Natural frequency omega of the virtual pendulum (eq. 18), y axis." causality="output" variability="continuous" initial="calculated">
       <Real unit="1/s"/>
     </ScalarVariable>
-    <!-- index 68 -->
+    <!-- index 81 -->
     <ScalarVariable name="phase" valueReference="220" description="Current phase index (0-based)." causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- index 69 -->
+    <!-- index 82 -->
+    <ScalarVariable name="phaseStart" valueReference="227" description="When the current phase began, after the contact-timing adjustment: a landing is taken at the first sample of its (debounced) contact, so the phase index changes contactDebounce - 1 cycles after this time." causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- index 83 -->
     <ScalarVariable name="phaseTimeLeft" valueReference="221" description="Time left in the current phase (nominal end after adjustments)." causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- index 70 -->
+    <!-- index 84 -->
     <ScalarVariable name="timingShift" valueReference="222" description="Accumulated timing shift of the plan by the contact-timing adjustment (negative: ahead)." causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- index 71 -->
+    <!-- index 85 -->
     <ScalarVariable name="missedContacts" valueReference="223" description="Phases that ended at their maximum duration without the expected contact." causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- index 72 -->
+    <!-- index 86 -->
     <ScalarVariable name="qpStatus" valueReference="224" description="Feasible-ZMP force distribution this cycle: 0 = not needed, 1 = solved, &gt;= 2 = failure (previous solution kept)." causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
-    <!-- index 73 -->
+    <!-- index 87 -->
     <ScalarVariable name="computeTime" valueReference="225" description="Wall-clock time spent in the control cycles of the last fmi2DoStep. Non-deterministic (with computeTimeMax the only such outputs): excluded from reproducibility guarantees and from FMU states." causality="output" variability="continuous" initial="calculated">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- index 74 -->
+    <!-- index 88 -->
     <ScalarVariable name="computeTimeMax" valueReference="226" description="Largest computeTime of one fmi2DoStep since instantiation or fmi2Reset (the worst case seen). Non-deterministic; not part of FMU states." causality="output" variability="continuous" initial="calculated">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- index 75 -->
+    <!-- index 89 -->
     <ScalarVariable name="leftFoot.position.x" valueReference="300" description="Reference position of the left foot (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 76 -->
+    <!-- index 90 -->
     <ScalarVariable name="leftFoot.position.y" valueReference="301" description="Reference position of the left foot (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 77 -->
+    <!-- index 91 -->
     <ScalarVariable name="leftFoot.position.z" valueReference="302" description="Reference position of the left foot (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 78 -->
+    <!-- index 92 -->
     <ScalarVariable name="leftFoot.velocity.x" valueReference="303" description="Reference velocity of the left foot, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 79 -->
+    <!-- index 93 -->
     <ScalarVariable name="leftFoot.velocity.y" valueReference="304" description="Reference velocity of the left foot, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 80 -->
+    <!-- index 94 -->
     <ScalarVariable name="leftFoot.velocity.z" valueReference="305" description="Reference velocity of the left foot, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 81 -->
+    <!-- index 95 -->
     <ScalarVariable name="leftFoot.inContact" valueReference="306" description="The left foot is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 82 -->
+    <!-- index 96 -->
     <ScalarVariable name="leftFoot.contactDetected" valueReference="307" description="Contact of the left foot detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 83 -->
+    <!-- index 97 -->
     <ScalarVariable name="leftFoot.ratio.x" valueReference="308" description="Force distribution ratio alpha of the left foot (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 84 -->
+    <!-- index 98 -->
     <ScalarVariable name="leftFoot.ratio.y" valueReference="309" description="Force distribution ratio alpha of the left foot (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 85 -->
+    <!-- index 99 -->
     <ScalarVariable name="leftFoot.ratio.z" valueReference="310" description="Force distribution ratio alpha of the left foot (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 86 -->
+    <!-- index 100 -->
     <ScalarVariable name="leftFoot.force.x" valueReference="311" description="Reference force of the left foot (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 87 -->
+    <!-- index 101 -->
     <ScalarVariable name="leftFoot.force.y" valueReference="312" description="Reference force of the left foot (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 88 -->
+    <!-- index 102 -->
     <ScalarVariable name="leftFoot.force.z" valueReference="313" description="Reference force of the left foot (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 89 -->
+    <!-- index 103 -->
     <ScalarVariable name="leftFoot.moment.x" valueReference="314" description="Reference moment of the left foot about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 90 -->
+    <!-- index 104 -->
     <ScalarVariable name="leftFoot.moment.y" valueReference="315" description="Reference moment of the left foot about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 91 -->
+    <!-- index 105 -->
     <ScalarVariable name="leftFoot.moment.z" valueReference="316" description="Reference moment of the left foot about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 92 -->
+    <!-- index 106 -->
     <ScalarVariable name="rightFoot.position.x" valueReference="350" description="Reference position of the right foot (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 93 -->
+    <!-- index 107 -->
     <ScalarVariable name="rightFoot.position.y" valueReference="351" description="Reference position of the right foot (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 94 -->
+    <!-- index 108 -->
     <ScalarVariable name="rightFoot.position.z" valueReference="352" description="Reference position of the right foot (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 95 -->
+    <!-- index 109 -->
     <ScalarVariable name="rightFoot.velocity.x" valueReference="353" description="Reference velocity of the right foot, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 96 -->
+    <!-- index 110 -->
     <ScalarVariable name="rightFoot.velocity.y" valueReference="354" description="Reference velocity of the right foot, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 97 -->
+    <!-- index 111 -->
     <ScalarVariable name="rightFoot.velocity.z" valueReference="355" description="Reference velocity of the right foot, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 98 -->
+    <!-- index 112 -->
     <ScalarVariable name="rightFoot.inContact" valueReference="356" description="The right foot is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 99 -->
+    <!-- index 113 -->
     <ScalarVariable name="rightFoot.contactDetected" valueReference="357" description="Contact of the right foot detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 100 -->
+    <!-- index 114 -->
     <ScalarVariable name="rightFoot.ratio.x" valueReference="358" description="Force distribution ratio alpha of the right foot (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 101 -->
+    <!-- index 115 -->
     <ScalarVariable name="rightFoot.ratio.y" valueReference="359" description="Force distribution ratio alpha of the right foot (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 102 -->
+    <!-- index 116 -->
     <ScalarVariable name="rightFoot.ratio.z" valueReference="360" description="Force distribution ratio alpha of the right foot (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 103 -->
+    <!-- index 117 -->
     <ScalarVariable name="rightFoot.force.x" valueReference="361" description="Reference force of the right foot (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 104 -->
+    <!-- index 118 -->
     <ScalarVariable name="rightFoot.force.y" valueReference="362" description="Reference force of the right foot (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 105 -->
+    <!-- index 119 -->
     <ScalarVariable name="rightFoot.force.z" valueReference="363" description="Reference force of the right foot (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 106 -->
+    <!-- index 120 -->
     <ScalarVariable name="rightFoot.moment.x" valueReference="364" description="Reference moment of the right foot about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 107 -->
+    <!-- index 121 -->
     <ScalarVariable name="rightFoot.moment.y" valueReference="365" description="Reference moment of the right foot about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 108 -->
+    <!-- index 122 -->
     <ScalarVariable name="rightFoot.moment.z" valueReference="366" description="Reference moment of the right foot about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 109 -->
+    <!-- index 123 -->
     <ScalarVariable name="leftHand.position.x" valueReference="400" description="Reference position of the left hand (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 110 -->
+    <!-- index 124 -->
     <ScalarVariable name="leftHand.position.y" valueReference="401" description="Reference position of the left hand (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 111 -->
+    <!-- index 125 -->
     <ScalarVariable name="leftHand.position.z" valueReference="402" description="Reference position of the left hand (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 112 -->
+    <!-- index 126 -->
     <ScalarVariable name="leftHand.velocity.x" valueReference="403" description="Reference velocity of the left hand, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 113 -->
+    <!-- index 127 -->
     <ScalarVariable name="leftHand.velocity.y" valueReference="404" description="Reference velocity of the left hand, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 114 -->
+    <!-- index 128 -->
     <ScalarVariable name="leftHand.velocity.z" valueReference="405" description="Reference velocity of the left hand, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 115 -->
+    <!-- index 129 -->
     <ScalarVariable name="leftHand.inContact" valueReference="406" description="The left hand is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 116 -->
+    <!-- index 130 -->
     <ScalarVariable name="leftHand.contactDetected" valueReference="407" description="Contact of the left hand detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 117 -->
+    <!-- index 131 -->
     <ScalarVariable name="leftHand.ratio.x" valueReference="408" description="Force distribution ratio alpha of the left hand (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 118 -->
+    <!-- index 132 -->
     <ScalarVariable name="leftHand.ratio.y" valueReference="409" description="Force distribution ratio alpha of the left hand (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 119 -->
+    <!-- index 133 -->
     <ScalarVariable name="leftHand.ratio.z" valueReference="410" description="Force distribution ratio alpha of the left hand (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 120 -->
+    <!-- index 134 -->
     <ScalarVariable name="leftHand.force.x" valueReference="411" description="Reference force of the left hand (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 121 -->
+    <!-- index 135 -->
     <ScalarVariable name="leftHand.force.y" valueReference="412" description="Reference force of the left hand (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 122 -->
+    <!-- index 136 -->
     <ScalarVariable name="leftHand.force.z" valueReference="413" description="Reference force of the left hand (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 123 -->
+    <!-- index 137 -->
     <ScalarVariable name="leftHand.moment.x" valueReference="414" description="Reference moment of the left hand about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 124 -->
+    <!-- index 138 -->
     <ScalarVariable name="leftHand.moment.y" valueReference="415" description="Reference moment of the left hand about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 125 -->
+    <!-- index 139 -->
     <ScalarVariable name="leftHand.moment.z" valueReference="416" description="Reference moment of the left hand about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 126 -->
+    <!-- index 140 -->
     <ScalarVariable name="rightHand.position.x" valueReference="450" description="Reference position of the right hand (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 127 -->
+    <!-- index 141 -->
     <ScalarVariable name="rightHand.position.y" valueReference="451" description="Reference position of the right hand (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 128 -->
+    <!-- index 142 -->
     <ScalarVariable name="rightHand.position.z" valueReference="452" description="Reference position of the right hand (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 129 -->
+    <!-- index 143 -->
     <ScalarVariable name="rightHand.velocity.x" valueReference="453" description="Reference velocity of the right hand, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 130 -->
+    <!-- index 144 -->
     <ScalarVariable name="rightHand.velocity.y" valueReference="454" description="Reference velocity of the right hand, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 131 -->
+    <!-- index 145 -->
     <ScalarVariable name="rightHand.velocity.z" valueReference="455" description="Reference velocity of the right hand, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 132 -->
+    <!-- index 146 -->
     <ScalarVariable name="rightHand.inContact" valueReference="456" description="The right hand is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 133 -->
+    <!-- index 147 -->
     <ScalarVariable name="rightHand.contactDetected" valueReference="457" description="Contact of the right hand detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 134 -->
+    <!-- index 148 -->
     <ScalarVariable name="rightHand.ratio.x" valueReference="458" description="Force distribution ratio alpha of the right hand (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 135 -->
+    <!-- index 149 -->
     <ScalarVariable name="rightHand.ratio.y" valueReference="459" description="Force distribution ratio alpha of the right hand (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 136 -->
+    <!-- index 150 -->
     <ScalarVariable name="rightHand.ratio.z" valueReference="460" description="Force distribution ratio alpha of the right hand (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 137 -->
+    <!-- index 151 -->
     <ScalarVariable name="rightHand.force.x" valueReference="461" description="Reference force of the right hand (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 138 -->
+    <!-- index 152 -->
     <ScalarVariable name="rightHand.force.y" valueReference="462" description="Reference force of the right hand (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 139 -->
+    <!-- index 153 -->
     <ScalarVariable name="rightHand.force.z" valueReference="463" description="Reference force of the right hand (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 140 -->
+    <!-- index 154 -->
     <ScalarVariable name="rightHand.moment.x" valueReference="464" description="Reference moment of the right hand about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 141 -->
+    <!-- index 155 -->
     <ScalarVariable name="rightHand.moment.y" valueReference="465" description="Reference moment of the right hand about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 142 -->
+    <!-- index 156 -->
     <ScalarVariable name="rightHand.moment.z" valueReference="466" description="Reference moment of the right hand about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="48" dependencies=""/>
-      <Unknown index="49" dependencies=""/>
-      <Unknown index="50" dependencies=""/>
-      <Unknown index="51" dependencies=""/>
-      <Unknown index="52" dependencies=""/>
-      <Unknown index="53" dependencies=""/>
-      <Unknown index="54" dependencies=""/>
-      <Unknown index="55" dependencies=""/>
-      <Unknown index="56" dependencies=""/>
-      <Unknown index="57" dependencies=""/>
-      <Unknown index="58" dependencies=""/>
-      <Unknown index="59" dependencies=""/>
-      <Unknown index="60" dependencies=""/>
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
@@ -704,103 +747,118 @@
       <Unknown index="140" dependencies=""/>
       <Unknown index="141" dependencies=""/>
       <Unknown index="142" dependencies=""/>
+      <Unknown index="143" dependencies=""/>
+      <Unknown index="144" dependencies=""/>
+      <Unknown index="145" dependencies=""/>
+      <Unknown index="146" dependencies=""/>
+      <Unknown index="147" dependencies=""/>
+      <Unknown index="148" dependencies=""/>
+      <Unknown index="149" dependencies=""/>
+      <Unknown index="150" dependencies=""/>
+      <Unknown index="151" dependencies=""/>
+      <Unknown index="152" dependencies=""/>
+      <Unknown index="153" dependencies=""/>
+      <Unknown index="154" dependencies=""/>
+      <Unknown index="155" dependencies=""/>
+      <Unknown index="156" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="66" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="73" dependencies=""/>
-      <Unknown index="74" dependencies=""/>
-      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="112" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="116" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="117" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="118" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="119" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="121" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="122" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="123" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="124" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="125" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="126" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="127" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="128" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="129" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="130" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="131" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="132" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="133" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="134" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="135" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="136" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="137" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="138" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="139" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="140" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="141" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
-      <Unknown index="142" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="66" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="87" dependencies=""/>
+      <Unknown index="88" dependencies=""/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="112" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="116" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="117" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="118" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="119" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="121" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="122" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="123" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="124" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="125" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="126" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="127" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="128" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="129" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="130" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="131" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="132" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="133" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="134" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="135" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="136" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="137" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="138" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="139" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="140" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="141" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="142" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="143" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="144" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="145" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="146" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="147" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="148" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="149" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="150" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="151" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="152" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="153" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="154" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="155" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="156" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -61,6 +61,7 @@ fn hash_output(h: &mut Fnv, o: &Output) {
         h.f(o.omega[a]);
     }
     h.word(o.phase as u64);
+    h.f(o.phase_start);
     h.f(o.phase_time_left);
     h.f(o.timing_shift);
     h.word(u64::from(o.missed_contacts));

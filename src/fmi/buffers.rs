@@ -40,6 +40,8 @@ pub struct ParamValues {
     pub friction: f64,
     /// `contactSensing`.
     pub contact_sensing: bool,
+    /// `measuredPositionsConnected`.
+    pub positions_connected: bool,
 }
 
 impl ParamValues {
@@ -64,6 +66,7 @@ impl ParamValues {
             landing_speed: p.landing_speed,
             friction: p.friction,
             contact_sensing,
+            positions_connected: false,
         }
     }
 
@@ -104,11 +107,13 @@ pub struct Inputs {
     pub next_duration_change: f64,
     /// `modification.comHeightOffset` \[m\].
     pub com_height_offset: f64,
+    /// Measured position per limb \[m\].
+    pub position: [[f64; 3]; LIMB_COUNT],
 }
 
 impl Inputs {
-    /// The core's per-cycle input.
-    pub fn step_input(&self, contact_sensing: bool) -> StepInput {
+    /// The core's per-cycle input (`positions`: the measured positions are connected).
+    pub fn step_input(&self, contact_sensing: bool, positions: bool) -> StepInput {
         let mut wrench = [Wrench::default(); LIMB_COUNT];
         for (i, w) in wrench.iter_mut().enumerate() {
             w.force = Vector3::from(self.force[i]);
@@ -123,6 +128,8 @@ impl Inputs {
                 next_duration_change: self.next_duration_change,
                 com_height_offset: self.com_height_offset,
             },
+            measured_position: self.position.map(Vector3::from),
+            positions_measured: positions,
         }
     }
 }

@@ -119,13 +119,13 @@ mod tests {
             };
             let mut u = Inputs::default();
             *slot(&mut u, v.at) = f64::INFINITY;
-            let e = g.step(&u.step_input(false)).unwrap_err();
+            let e = g.step(&u.step_input(false, true)).unwrap_err();
             assert_eq!(
                 step_refused(t, &e),
                 format!("input `{}` = inf is not finite; the step was not done", v.name)
             );
             n += 1;
         }
-        assert_eq!(n, 30);
+        assert_eq!(n, 42);
     }
 }

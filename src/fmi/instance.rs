@@ -35,7 +35,7 @@ use super::buffers::{Inputs, ParamValues};
 use super::constants::{GRID_TOLERANCE, MAX_COMMUNICATION_STEP, MAX_CYCLES_PER_STEP, TIME_TOLERANCE};
 use super::diagnostics::{Diagnostics, Warnings};
 use super::errors;
-use super::logger::{Category, Logger, Status};
+use super::logger::{echo, Category, Logger, Status};
 use super::model::{FmuState, Model};
 use super::model_description;
 use super::plan_source;
@@ -93,7 +93,7 @@ impl Instance {
         if args.fmu_type != fmi2::fmi2Type_fmi2CoSimulation {
             logger.error(&format!(
                 "fmi2Instantiate: fmuType = {} is not fmi2CoSimulation ({}): this FMU implements Co-Simulation only",
-                args.fmu_type,
+                args.fmu_type as i32,
                 fmi2::fmi2Type_fmi2CoSimulation
             ));
             return None;
@@ -108,7 +108,7 @@ impl Instance {
             Some(g) if g.to_bytes() != guid.as_bytes() => {
                 logger.error(&format!(
                     "fmi2Instantiate: fmuGUID `{}` does not match this binary's GUID `{guid}` (modelDescription.xml and binary from different builds?)",
-                    g.to_string_lossy()
+                    echo(&g.to_string_lossy())
                 ));
                 return None;
             }
@@ -123,7 +123,8 @@ impl Instance {
                 let dir = plan_source::resource_dir(&uri);
                 if dir.is_none() {
                     logger.warning(&format!(
-                        "fmi2Instantiate: fmuResourceLocation `{uri}` is not a file: URI; the built-in copy of the default plan will be used"
+                        "fmi2Instantiate: fmuResourceLocation `{}` is not a local file: URI (file:///path or file://localhost/path); the built-in copy of the default plan will be used",
+                        echo(&uri)
                     ));
                 }
                 dir
@@ -238,18 +239,29 @@ impl Instance {
         }
     }
 
-    /// `fmi2SetupExperiment` (the tolerance is ignored: the generator has a fixed grid).
-    pub fn setup_experiment(&mut self, _tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
+    /// `fmi2SetupExperiment` (the tolerance is ignored: the generator has a fixed grid; a
+    /// tolerance that is not a positive number is reported with a warning).
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Status {
         let call = Call::SetupExperiment;
         if !start.is_finite() {
-            return self.fail(call, format!("startTime = {start} is not finite"));
+            return self.fail(call, format!("startTime = {start:?} is not finite"));
         }
         if let Some(t) = stop {
             if !t.is_finite() || t < start {
                 return self.fail(
                     call,
-                    format!("stopTime = {t} must be finite and >= startTime = {start}"),
+                    format!("stopTime = {t:?} must be finite and >= startTime = {start:?}"),
                 );
+            }
+        }
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                self.logger.warning_with(|| {
+                    format!(
+                        "fmi2SetupExperiment: tolerance = {tol:?} is not a positive number; ignored (the generator runs on \
+                         its fixed control grid and uses no tolerance)"
+                    )
+                });
             }
         }
         self.model.start_time = start;
@@ -679,7 +691,9 @@ impl Instance {
                 ),
             );
         }
-        let input = m.inputs.step_input(m.params.contact_sensing);
+        let input = m
+            .inputs
+            .step_input(m.params.contact_sensing, m.params.positions_connected);
         let threshold = m.params.contact_threshold;
         let log_events = self.logger.enabled(Category::Events);
         let Some(g) = self.model.generator.as_mut() else {

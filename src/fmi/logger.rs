@@ -39,6 +39,29 @@ impl Status {
     }
 }
 
+/// Longest message passed to the master's logger \[bytes\].
+pub const MAX_MESSAGE: usize = 4096;
+/// Longest value echoed into a message \[characters\].
+pub const MAX_ECHO: usize = 200;
+
+/// The longest prefix of `s` of at most `n` bytes that ends on a character boundary.
+fn prefix(s: &str, n: usize) -> &str {
+    let mut end = n.min(s.len());
+    while !s.is_char_boundary(end) {
+        end -= 1;
+    }
+    &s[..end]
+}
+
+/// A value for a message: as is up to [`MAX_ECHO`] characters, else its start and its
+/// length (a refused 10 MB string is not echoed whole).
+pub fn echo(s: &str) -> std::borrow::Cow<'_, str> {
+    match s.char_indices().nth(MAX_ECHO) {
+        None => std::borrow::Cow::Borrowed(s),
+        Some((i, _)) => std::borrow::Cow::Owned(format!("{}… ({} bytes)", &s[..i], s.len())),
+    }
+}
+
 /// A log category.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Category {
@@ -172,11 +195,19 @@ impl Logger {
         Ok(())
     }
 
-    /// Send `message` with `status` under `category` if that category is enabled.
+    /// Send `message` with `status` under `category` if that category is enabled (at most
+    /// [`MAX_MESSAGE`] bytes: a longer one is cut, saying how long it was).
     pub fn log(&self, status: Status, category: Category, message: &str) {
         if !self.enabled(category) {
             return;
         }
+        let cut;
+        let message = if message.len() > MAX_MESSAGE {
+            cut = format!("{}… ({} bytes)", prefix(message, MAX_MESSAGE), message.len());
+            cut.as_str()
+        } else {
+            message
+        };
         if let Some(cb) = self.callback {
             let msg = to_cstring(message);
             let fmt: *const c_char = c"%s".as_ptr();

@@ -15,6 +15,7 @@
 //! read as a file but looks like TOML is refused with a hint that inline text needs a line
 //! break.
 
+use super::logger::echo;
 use crate::generator::plan::{Plan, DEFAULT_PLAN_TOML};
 use std::path::{Path, PathBuf};
 
@@ -98,6 +99,36 @@ pub fn plan_path(value: &str, resources: Option<&Path>) -> PathBuf {
     p
 }
 
+/// Largest plan file read \[bytes\] (16 MiB: a plan of the maximum 10 000 phases is ≈ 1.5 MB).
+pub const MAX_PLAN_BYTES: u64 = 16 << 20;
+
+/// Read a plan file: only a regular file (a FIFO would block the call forever, `/dev/zero`
+/// would read until memory runs out) of at most [`MAX_PLAN_BYTES`].
+fn read_plan_file(path: &Path) -> Result<String, String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
+    if !meta.is_file() {
+        return Err("not a regular file (a directory, FIFO, socket or device is never read)".to_string());
+    }
+    if meta.len() > MAX_PLAN_BYTES {
+        return Err(format!(
+            "{} bytes, more than the {MAX_PLAN_BYTES} bytes a plan file may have",
+            meta.len()
+        ));
+    }
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut text = String::new();
+    file.take(MAX_PLAN_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| e.to_string())?;
+    if text.len() as u64 > MAX_PLAN_BYTES {
+        return Err(format!(
+            "more than the {MAX_PLAN_BYTES} bytes a plan file may have"
+        ));
+    }
+    Ok(text)
+}
+
 /// Read and parse the plan `value` names. Returns the plan and where it came from;
 /// errors name the parameter `name`.
 pub fn load(value: &str, resources: Option<&Path>, name: &str) -> Result<(Plan, String), String> {
@@ -105,12 +136,12 @@ pub fn load(value: &str, resources: Option<&Path>, name: &str) -> Result<(Plan, 
         PlanValue::Default => match resources {
             Some(dir) => {
                 let path = default_plan_path(dir);
-                match std::fs::read_to_string(&path) {
+                match read_plan_file(&path) {
                     Ok(t) => (t, format!("default plan `{}`", path.display())),
                     Err(e) => {
                         return Err(format!(
                             "parameter `{name}` is empty but the default plan `{}` cannot be read: {e}",
-                            path.display()
+                            echo(&path.display().to_string())
                         ))
                     }
                 }
@@ -120,8 +151,8 @@ pub fn load(value: &str, resources: Option<&Path>, name: &str) -> Result<(Plan, 
         PlanValue::Inline(text) => (text.to_string(), "inline TOML text".to_string()),
         PlanValue::File(file) => {
             let path = plan_path(file, resources);
-            match std::fs::read_to_string(&path) {
-                Ok(t) => (t, format!("file `{}`", path.display())),
+            match read_plan_file(&path) {
+                Ok(t) => (t, format!("file `{}`", echo(&path.display().to_string()))),
                 Err(e) => {
                     let hint = if file.contains('=') || file.starts_with('[') {
                         " (a value without a line break is a file name; plan TOML text must contain a line break)"
@@ -130,7 +161,7 @@ pub fn load(value: &str, resources: Option<&Path>, name: &str) -> Result<(Plan, 
                     };
                     return Err(format!(
                         "parameter `{name}`: cannot read plan file `{}`: {e}{hint}",
-                        path.display()
+                        echo(&path.display().to_string())
                     ));
                 }
             }

@@ -393,15 +393,15 @@ fn count(n: impl TryInto<i32>) -> i32 {
 
 /// Parameters (VR 1..).
 const PARAMETERS: &[Row] = &[
-    param("mass", 1, Some("kg"), "mass", |p, _| &mut p.mass, "Total robot mass m (fixed)."),
-    param("gravity", 2, Some("m/s2"), "gravity", |p, _| &mut p.gravity, "Gravity g (fixed)."),
+    param("mass", 1, Some("kg"), "mass", |p, _| &mut p.mass, "Total robot mass m, 1 to 1000 kg (fixed)."),
+    param("gravity", 2, Some("m/s2"), "gravity", |p, _| &mut p.gravity, "Gravity g, 1 to 30 m/s2 (fixed)."),
     param(
         "dt",
         3,
         Some("s"),
         "dt",
         |p, _| &mut p.dt,
-        "Control period DeltaT of the internal control cycles (fixed); cycles run on the grid startTime + k*dt.",
+        "Control period DeltaT of the internal control cycles, in (0, 0.1] s (fixed); cycles run on the grid startTime + k*dt.",
     ),
     param(
         "previewTime",
@@ -409,7 +409,7 @@ const PARAMETERS: &[Row] = &[
         Some("s"),
         "preview_steps",
         |p, _| &mut p.preview_time,
-        "Preview time T_p = F*dt of the long-term window (fixed); must be an integer multiple (>= 2) of dt.",
+        "Preview time T_p = F*dt of the long-term window (fixed): an integer multiple of dt, 2 to 100000 periods.",
     ),
     param(
         "shortTermPoles[{n}]",
@@ -421,12 +421,12 @@ const PARAMETERS: &[Row] = &[
     )
     .times(3),
     param(
-        "angularMomentumRate.{axis}",
+        "sigma.{axis}",
         8,
         Some("N.m"),
         "sigma[{i}]",
         |p, at| &mut p.sigma[at.i],
-        "Constant angular-momentum-rate term sigma_{axis} of eq. 15 (tunable).",
+        "Constant moment term sigma_{axis} of eq. 14-16 (sigma = -dL/dt + internal-force and contact moments, eq. 15), |sigma| <= 0.5 m * mass * gravity; it shifts the representative point u of eq. 17; the limb wrenches keep dL/dt = 0 (tunable).",
     )
     .times(2),
     param(
@@ -435,7 +435,7 @@ const PARAMETERS: &[Row] = &[
         Some("m"),
         "min_pendulum_height",
         |p, _| &mut p.min_pendulum_height,
-        "Smallest accepted virtual pendulum height (fixed).",
+        "Smallest accepted virtual pendulum height z_G - sum(alpha p_z) of eq. 18, 0.01 to 1 m (fixed).",
     ),
     param(
         "contactThreshold",
@@ -443,14 +443,14 @@ const PARAMETERS: &[Row] = &[
         Some("N"),
         "contact_threshold",
         |p, _| &mut p.contact_threshold,
-        "Normal force above which a limb counts as in contact (tunable).",
+        "Normal force above which a limb counts as in contact, > 0 and at most mass * gravity (tunable).",
     ),
     integer_param(
         "contactDebounce",
         12,
         "contact_debounce",
         |p, _| &mut p.contact_debounce,
-        "Consecutive control cycles above contactThreshold before a contact is accepted (tunable).",
+        "Consecutive control cycles above contactThreshold that confirm a contact, 0 to 1000; a landing is taken at the first of them (tunable).",
     ),
     param(
         "timingMargin",
@@ -458,7 +458,7 @@ const PARAMETERS: &[Row] = &[
         Some("s"),
         "timing_margin",
         |p, _| &mut p.timing_margin,
-        "Largest shortening or extension of a phase by the contact-timing adjustment (tunable).",
+        "Largest shortening or extension of a phase by the contact-timing adjustment, 0 to 2 s (tunable).",
     ),
     param(
         "landingSpeed",
@@ -466,7 +466,7 @@ const PARAMETERS: &[Row] = &[
         Some("m/s"),
         "landing_speed",
         |p, _| &mut p.landing_speed,
-        "Speed of the swing limb along the surface normal during the acceptable landing time (tunable).",
+        "Speed of the swing limb along the surface normal during the acceptable landing time, 0.01 to 2 m/s (tunable).",
     ),
     param(
         "friction",
@@ -474,7 +474,7 @@ const PARAMETERS: &[Row] = &[
         None,
         "friction",
         |p, _| &mut p.friction,
-        "Friction coefficient mu of the friction pyramids (tunable).",
+        "Friction coefficient mu of the friction pyramids, 0.05 to 2; contact slopes up to atan(mu) are accepted (tunable).",
     ),
     Row::new(
         "contactSensing",
@@ -485,12 +485,20 @@ const PARAMETERS: &[Row] = &[
         "true: detect contacts from the measured wrench inputs; false: ignore them and assume every contact happens as planned (tunable).",
     ),
     Row::new(
+        "measuredPositionsConnected",
+        18,
+        None,
+        None,
+        Binding::StepSwitch(|p, _| &mut p.positions_connected),
+        "true: the <limb>.measured.position inputs carry the plant's limb positions, and a landed contact and the CoM-height correction use the measured position at the onset of the contact; false: the limb's reference position (tunable).",
+    ),
+    Row::new(
         "plan",
         17,
         None,
         None,
         Binding::Plan,
-        "Contact plan: a path to a plan TOML file or the TOML text itself (text when it contains a newline or '='); empty = resources/default_plan.toml. Setting it between steps replans online; on error the old plan keeps running (tunable).",
+        "Contact plan: the TOML text itself when the value contains a line break, else a path or file: URI of a plan file (a regular file of at most 16 MiB); empty = resources/default_plan.toml. Setting it between steps replans online; on error the old plan keeps running (tunable).",
     ),
 ];
 
@@ -516,6 +524,17 @@ const MEASURED_WRENCH: &[Row] = &[
     .xyz(),
 ];
 
+/// Measured limb positions, per limb (VR 130 + 3·limb).
+const MEASURED_POSITION: &[Row] = &[input(
+    "{limb}.measured.position.{axis}",
+    130,
+    "m",
+    "{limb_plan}.position.{axis}",
+    |u, at| &mut u.position[at.limb][at.i],
+    "Measured position of the {limb_text} (world frame, the plant's forward kinematics; the point its measured wrench is about), {axis}; used when measuredPositionsConnected.",
+)
+.xyz()];
+
 /// Online modification inputs (VR 124..).
 const MODIFICATION: &[Row] = &[
     input(
@@ -524,7 +543,7 @@ const MODIFICATION: &[Row] = &[
         "m",
         "next_landing_offset.{axis}",
         |u, at| &mut u.landing_offset[at.i],
-        "Offset added to the position of the next landing, {axis} (absolute offset from the loaded plan).",
+        "Offset added to the position of the next landing, {axis} (absolute offset from the loaded plan; clamped to a horizontal norm of 0.5 m and |z| <= 0.3 m).",
     )
     .xyz(),
     input(
@@ -549,7 +568,7 @@ const MODIFICATION: &[Row] = &[
         "m",
         "com_height_offset",
         |u, _| &mut u.com_height_offset,
-        "Offset added to every CoM height waypoint from now on.",
+        "Offset added to every CoM height waypoint from now on, at most +0.5 m and down to the offset that makes the plan's lowest virtual pendulum minPendulumHeight tall (refused outside).",
     ),
 ];
 
@@ -591,6 +610,13 @@ const OUTPUTS: &[Row] = &[
     )
     .times(2),
     integer_output("phase", 220, |o, _| count(o.phase), "Current phase index (0-based)."),
+    output(
+        "phaseStart",
+        227,
+        Some("s"),
+        |o, _| o.phase_start,
+        "When the current phase began, after the contact-timing adjustment: a landing is taken at the first sample of its (debounced) contact, so the phase index changes contactDebounce - 1 cycles after this time.",
+    ),
     output(
         "phaseTimeLeft",
         221,
@@ -713,6 +739,10 @@ pub const BLOCKS: &[Block] = &[
         rows: MEASURED_WRENCH,
     },
     Block::Rows(MODIFICATION),
+    Block::PerLimb {
+        stride: 3,
+        rows: MEASURED_POSITION,
+    },
     Block::Rows(OUTPUTS),
     Block::PerLimb {
         stride: 50,
@@ -1049,11 +1079,11 @@ mod tests {
     #[test]
     fn table_is_well_formed() {
         let t = Table::from_variables(build_variables()).expect("table");
-        // 17 parameters, 30 inputs, 27 scalar outputs + 4 limbs x 17.
+        // 18 parameters, 30 + 12 inputs, 28 scalar outputs + 4 limbs x 17.
         let count = |c| t.variables().iter().filter(|v| v.causality == c).count();
-        assert_eq!(count(Causality::Parameter), 17);
-        assert_eq!(count(Causality::Input), 30);
-        assert_eq!(count(Causality::Output), 27 + 4 * 17);
+        assert_eq!(count(Causality::Parameter), 18);
+        assert_eq!(count(Causality::Input), 42);
+        assert_eq!(count(Causality::Output), 28 + 4 * 17);
         for v in t.variables() {
             assert_eq!(t.by_vr(v.vr).map(|x| &x.name), Some(&v.name));
             assert_eq!(t.by_name(&v.name).map(|x| x.vr), Some(v.vr), "{}", v.name);
@@ -1172,6 +1202,7 @@ mod tests {
             v.iter_mut().for_each(|x| *x = next());
         }
         o.omega = [next(), next()];
+        o.phase_start = next();
         o.phase_time_left = next();
         o.timing_shift = next();
         for l in o.limbs.iter_mut() {

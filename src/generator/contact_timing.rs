@@ -14,9 +14,18 @@
 //! * **Late contact**: while no contact is detected at the nominal end the phase is extended
 //!   by one ΔT per cycle, every later phase moving with it; at the maximum it ends anyway and
 //!   the miss is counted.
+//! * **First sample**: a landing is taken at the first sample of a debounced contact — the
+//!   cycle at which the measured force first exceeded the threshold, with the limb's position
+//!   then — once the contact has lasted `contact_debounce` cycles (confirmation). While a
+//!   contact that began at or before the phase's end awaits its confirmation the phase is
+//!   held, not extended. So a contact that arrives when planned leaves the timeline untouched
+//!   (timing shift exactly 0, the window and the CoM/ZMP trajectory identical to a run
+//!   without sensing; only the phase change itself waits for the confirmation).
 //! * **Landing correction**: a landed contact moves along its normal to where the limb
-//!   actually landed (its reference position at detection), and the CoM height of the next
-//!   step is corrected by the ratio-weighted average landing-height error.
+//!   actually landed — its measured position when the plant provides one
+//!   (`StepInput::positions_measured`), else its reference position — at most
+//!   [`MAX_LANDING_CORRECTION`], and the CoM height of the next step is corrected by the
+//!   ratio-weighted average landing-height error.
 //!
 //! The stage returns what it changed in the timeline as a value ([`TimelineChange`]): the
 //! long-term window shifts itself after a pure extension and re-samples after anything else.
@@ -30,6 +39,9 @@ use nalgebra::Vector3;
 
 /// Time tolerance of the phase-end comparisons \[s\].
 pub(super) const EPS: f64 = 1e-9;
+/// Largest landing correction of a contact along its normal \[m\] (a larger measured landing
+/// error is clamped to it).
+pub const MAX_LANDING_CORRECTION: f64 = 0.2;
 
 /// What the contact-timing adjustment changed in one cycle.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,6 +105,12 @@ pub(super) struct ContactState {
     /// Landing height error of each limb's current contact: the vertical component of the
     /// correction (actual − planned along the normal, times the normal's z).
     height_error: [f64; LIMB_COUNT],
+    /// Time of the first sample of the current above-threshold run of each limb \[s\].
+    first_time: [f64; LIMB_COUNT],
+    /// The limb's position at that first sample (measured or reference) \[m\].
+    first_pos: [Vector3<f64>; LIMB_COUNT],
+    /// Time at which the limb landed in the current phase \[s\].
+    landing_time: [f64; LIMB_COUNT],
 }
 
 /// The §III-C stage: the phase the generator is in (advanced by the timing adjustment, not by
@@ -125,6 +143,8 @@ impl ContactTiming {
         self.contact = ContactState {
             count: self.contact.count,
             detected: self.contact.detected,
+            first_time: self.contact.first_time,
+            first_pos: self.contact.first_pos,
             ..Default::default()
         };
     }
@@ -139,10 +159,19 @@ impl ContactTiming {
         self.contact.landed[i].then_some(self.contact.landing_pos[i])
     }
 
-    /// Debounced contact detection from the measured normal forces; returns them (along the
-    /// normal of each limb's current or next contact; zero without sensing). A negative
-    /// (pulling) normal force — a toe scraping the side of a block — is "not in contact".
-    pub fn sense(&mut self, input: &StepInput, schedule: &Schedule, params: &Params) -> [f64; LIMB_COUNT] {
+    /// Debounced contact detection from the measured normal forces at time `t`; returns them
+    /// (along the normal of each limb's current or next contact; zero without sensing). A
+    /// negative (pulling) normal force — a toe scraping the side of a block — is "not in
+    /// contact". The first sample of every contact records its time and the limb's position
+    /// (measured when the input has positions, else `limb_pos`, the references).
+    pub fn sense(
+        &mut self,
+        t: f64,
+        input: &StepInput,
+        limb_pos: &[Vector3<f64>; LIMB_COUNT],
+        schedule: &Schedule,
+        params: &Params,
+    ) -> [f64; LIMB_COUNT] {
         let mut normal = [0.0; LIMB_COUNT];
         if !input.contact_sensing {
             self.contact.detected = schedule.plan.in_contact(self.current);
@@ -160,6 +189,14 @@ impl ContactTiming {
             } else {
                 0
             };
+            if c.count[i] == 1 {
+                c.first_time[i] = t;
+                c.first_pos[i] = if input.positions_measured {
+                    input.measured_position[i]
+                } else {
+                    limb_pos[i]
+                };
+            }
             c.detected[i] = c.count[i] >= need;
         }
         normal
@@ -183,6 +220,7 @@ impl ContactTiming {
         params: &Params,
     ) -> (TimelineChange, Option<MissedContact>) {
         let dt = params.dt;
+        let need = params.contact_debounce.max(1);
         let mut changed = TimelineChange::None;
         let mut miss = None;
         let mut landing_ctx = Landing {
@@ -211,37 +249,45 @@ impl ContactTiming {
                 }
                 break;
             }
-            // A detection counts as the landing only inside the acceptable landing time
+            // A contact counts as the landing only inside the acceptable landing time
             // [t_min, t_max] and after the limb was seen unloaded in this phase: the force of
-            // the lift-off (or a plant's transient at it) is not a landing.
+            // the lift-off (or a plant's transient at it) is not a landing. Once debounced it
+            // is taken at its first sample (clamped to t_min when it began earlier).
             let (t_min, _, t_max) = schedule.phase_limits(j, params.timing_margin);
             let window = t >= t_min - EPS;
+            let mut awaiting = false;
             for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
                 let c = &mut self.contact;
-                if !c.detected[i] {
+                if c.count[i] == 0 {
                     c.unloaded_seen[i] = true;
                 } else if window && c.unloaded_seen[i] && !c.landed[i] {
-                    c.landed[i] = true;
-                    c.landing_pos[i] = limb_pos[i];
+                    if c.count[i] >= need {
+                        c.landed[i] = true;
+                        c.landing_pos[i] = c.first_pos[i];
+                        c.landing_time[i] = c.first_time[i].max(t_min);
+                    } else {
+                        awaiting = true;
+                    }
                 }
             }
             let all = (0..LIMB_COUNT).all(|i| !landing[i] || self.contact.landed[i]);
             if all {
-                let new_end = t.max(t_min);
+                let new_end = (0..LIMB_COUNT)
+                    .filter(|&i| landing[i])
+                    .map(|i| self.contact.landing_time[i])
+                    .fold(t_min, f64::max);
                 if (new_end - end).abs() > EPS {
                     self.shift += new_end - end;
                     schedule.set_end(j, new_end);
                     changed = TimelineChange::Other;
                 }
-                if t >= new_end - EPS {
-                    let moved = landing_ctx.finish(&mut self.contact, j, &landing);
-                    changed = changed.and(TimelineChange::moved(moved));
-                    self.enter_phase(j + 1);
-                    continue;
-                }
-                break;
+                let moved = landing_ctx.finish(&mut self.contact, j, &landing);
+                changed = changed.and(TimelineChange::moved(moved));
+                self.enter_phase(j + 1);
+                continue;
             }
-            if t < end - EPS {
+            if t < end - EPS || awaiting {
+                // Not due yet, or a contact that began by now awaits its confirmation.
                 break;
             }
             if end + EPS < t_max {
@@ -302,7 +348,9 @@ impl Landing<'_> {
             let Some(c) = &plan.phases[j + 1].contacts[i] else {
                 continue;
             };
-            let err = (contact.landing_pos[i] - c.position).dot(&c.normal);
+            let err = (contact.landing_pos[i] - c.position)
+                .dot(&c.normal)
+                .clamp(-MAX_LANDING_CORRECTION, MAX_LANDING_CORRECTION);
             contact.height_error[i] = err * c.normal.z;
             if err.abs() > 1e-12 {
                 let delta = c.normal * err;

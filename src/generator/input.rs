@@ -47,7 +47,17 @@ pub struct StepInput {
     pub contact_sensing: bool,
     /// Online modification of the plan.
     pub modification: Modification,
+    /// Measured position of each limb \[m\] (world frame, the plant's forward kinematics; the
+    /// contact point the limb's wrench is measured about). Used when `positions_measured`.
+    pub measured_position: [Vector3<f64>; LIMB_COUNT],
+    /// `measured_position` holds the plant's values: with contact sensing, a landed contact
+    /// and the CoM-height correction of §III-C use the measured position at the onset of the
+    /// contact instead of the limb's reference. (FMU: `measuredPositionsConnected`.)
+    pub positions_measured: bool,
 }
+
+/// Names of the measured-position components in errors.
+const POSITION_COMPONENTS: [&str; 3] = ["position.x", "position.y", "position.z"];
 
 /// Largest horizontal norm of `next_landing_offset` \[m\]: larger offsets are clamped to it.
 pub const MAX_LANDING_OFFSET: f64 = 0.5;
@@ -87,6 +97,20 @@ impl StepInput {
                         component: WRENCH_COMPONENTS[k],
                         value: *v,
                     });
+                }
+            }
+        }
+        if self.positions_measured {
+            for l in Limb::ALL {
+                let p = &self.measured_position[l.index()];
+                for (k, v) in p.iter().enumerate() {
+                    if !v.is_finite() {
+                        return Err(StepError::NonFinite {
+                            limb: l.plan_name(),
+                            component: POSITION_COMPONENTS[k],
+                            value: *v,
+                        });
+                    }
                 }
             }
         }

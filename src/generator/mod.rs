@@ -164,13 +164,16 @@ impl Generator {
             &mut self.height,
         );
         // §III-C: debounced contact detection, then the contact-timing adjustment.
-        let normal_force = self.timing.sense(input, &self.schedule, &self.params);
+        let limb_pos = self.limbs.positions();
+        let normal_force = self
+            .timing
+            .sense(t, input, &limb_pos, &self.schedule, &self.params);
         let (change, missed_contact) = self.timing.adjust(
             t,
             input.contact_sensing,
             &mut self.schedule,
             &mut self.height,
-            &self.limbs.positions(),
+            &limb_pos,
             self.modification.last.com_height_offset,
             &self.params,
         );
@@ -228,6 +231,7 @@ impl Generator {
             time: t,
             cycle: self.cycle,
             phase: j,
+            phase_start: self.schedule.start(j),
             phase_end: self.schedule.end(j),
             timing: &self.timing,
             motion: &motion,

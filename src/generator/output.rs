@@ -62,6 +62,10 @@ pub struct Output {
     pub omega: [f64; 2],
     /// Current phase index.
     pub phase: usize,
+    /// When the current phase began (after the contact-timing adjustment) \[s\]: a landing
+    /// is taken at the first sample of its contact, so a phase may have begun before the
+    /// cycle in which `phase` changed.
+    pub phase_start: f64,
     /// Time left in the current phase (nominal end after adjustments) \[s\].
     pub phase_time_left: f64,
     /// Accumulated timing shift of the plan by the contact-timing adjustment \[s\]
@@ -128,6 +132,7 @@ pub(super) struct OutputParts<'a> {
     pub time: f64,
     pub cycle: u64,
     pub phase: usize,
+    pub phase_start: f64,
     pub phase_end: f64,
     pub timing: &'a ContactTiming,
     pub motion: &'a ComMotion,
@@ -149,6 +154,7 @@ impl OutputParts<'_> {
             time: self.time,
             cycle: self.cycle,
             phase: self.phase,
+            phase_start: self.phase_start,
             omega: self.node.omega,
             phase_time_left: (self.phase_end - self.time).max(0.0),
             timing_shift: self.timing.shift,

@@ -51,15 +51,16 @@ class _Block:
         self.values = list(values)
 
 
-def test_negative_normal_force_is_clamped_before_the_generator():
-    """TODO(remove when the generator accepts negative normal forces)."""
+
+
+def test_negative_normal_forces_reach_the_generator_unchanged():
+    # The generator takes a finite pulling force as "not in contact": the master must not
+    # alter what the plant measures.
     m = master.Master.__new__(master.Master)
     src = (PLANT, "Real")
     m.targets = {(GENERATOR, "Real"): [(src, 0, "leftFoot.measured.force.x"),
                                        (src, 1, "leftFoot.measured.force.z"),
                                        (src, 2, "rightFoot.measured.force.z")]}
     m.target_blocks = {(GENERATOR, "Real"): _Block()}
-    m.clamp = {(GENERATOR, "Real"): [1, 2]}
     m._write(GENERATOR, {PLANT: {"Real": [-5.0, -12.5, 30.0]}})
-    assert m.target_blocks[(GENERATOR, "Real")].values == [-5.0, 0.0, 30.0]
-    assert master.CLAMP_NEGATIVE_NORMAL_FORCE
+    assert m.target_blocks[(GENERATOR, "Real")].values == [-5.0, -12.5, 30.0]

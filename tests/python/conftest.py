@@ -51,7 +51,7 @@ class Harness:
         self.wrench = [
             (name, name.replace(".measured.", ".", 1))
             for name, v in self.vars.items()
-            if v.causality == "input" and ".measured." in name
+            if v.causality == "input" and (".measured.force." in name or ".measured.moment." in name)
         ]
         self._count = 0
 

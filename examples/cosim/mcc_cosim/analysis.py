@@ -64,8 +64,10 @@ def polygon_world(center, vertices):
 @dataclass
 class PhaseSpan:
     phase: int
-    start: float
+    start: float  # when the phase began (the generator's phaseStart: a landing is taken at
+    #               the first sample of its contact)
     end: float
+    switch: float = None  # the first sample whose phase output is this phase
 
     @property
     def duration(self):
@@ -73,23 +75,31 @@ class PhaseSpan:
 
 
 def phase_spans(res, t_from=None, t_to=None):
-    """Spans of the generator's ``phase`` output (times of the first sample in each phase;
-    durations are exact). A plan swap shows as a drop of the phase index."""
+    """Spans of the generator's ``phase`` output: each phase from when it began (the
+    generator's ``phaseStart`` output, which the contact-timing adjustment may put before
+    the cycle in which the phase output changed) to when the next began; ``switch`` is the
+    first sample showing the phase. A plan swap shows as a drop of the phase index."""
     t = res.time
     ph = res.gen("phase").astype(int)
+    starts = res.gen("phaseStart") if "generator.phaseStart" in res.columns else t
     m = np.ones(len(t), bool)
     if t_from is not None:
         m &= t >= t_from
     if t_to is not None:
         m &= t < t_to
     idx = np.nonzero(m)[0]
-    spans = []
-    start = idx[0]
+    runs = []
+    first = idx[0]
     for k in idx[1:]:
-        if ph[k] != ph[start]:
-            spans.append(PhaseSpan(int(ph[start]), float(t[start]), float(t[k])))
-            start = k
-    spans.append(PhaseSpan(int(ph[start]), float(t[start]), float(t[idx[-1]])))
+        if ph[k] != ph[first]:
+            runs.append((first, k))
+            first = k
+    runs.append((first, None))
+    spans = []
+    for n, (a, b) in enumerate(runs):
+        start = float(starts[a]) if n > 0 else float(t[a])
+        end = float(starts[b]) if b is not None else float(t[idx[-1]])
+        spans.append(PhaseSpan(int(ph[a]), start, end, float(t[a])))
     return spans
 
 
@@ -131,7 +141,7 @@ def landings(res, plan, t_from=None, t_to=None):
     for s, nxt in pairwise(spans):
         if nxt.phase != s.phase + 1 or s.phase not in want:
             continue
-        k = int(np.searchsorted(t, nxt.start))
+        k = int(np.searchsorted(t, nxt.switch))
         for limb in want[s.phase]:
             g = FMI[limb]
             # row k: the cycle in which the generator switched phase (its contact flag) and

@@ -12,6 +12,17 @@ PLANT_FMU = Path(os.environ.get("ROBOT_PLANT_FMU", FMU_DIR / "RobotPlant.fmu"))
 OUT_DIR = Path(os.environ.get("COSIM_OUT", TARGET / "cosim"))
 RUST_MASTER = TARGET / "release" / "examples" / "rust_master"
 DEFAULT_PLAN = REPO / "resources" / "default_plan.toml"
+
+
+def default_plan_bytes():
+    """The bundled default plan: from the checkout, or — on a remote Dask worker, which
+    imports this package from the uploaded code zip (mj_cosim.sweep._code_zip) — from the
+    copy in that zip."""
+    if DEFAULT_PLAN.is_file():
+        return DEFAULT_PLAN.read_bytes()
+    from importlib import resources
+
+    return resources.files(__package__).joinpath(DEFAULT_PLAN.name).read_bytes()
 CONNECTIONS_CSV = REPO / "examples" / "cosim" / "connections.csv"
 PLOTS_DIR = REPO / "docs" / "plots"
 

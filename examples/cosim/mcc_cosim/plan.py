@@ -4,7 +4,7 @@ small plan texts for the scenarios (a biped walk; a replacement plan from a stan
 import tomllib
 from dataclasses import dataclass, field
 
-from .paths import DEFAULT_PLAN
+from .paths import DEFAULT_PLAN, default_plan_bytes
 
 
 
@@ -17,8 +17,7 @@ def _fmi_name(limb):
 # The limbs (plan names, in order) and their built-in polygons (the 0.24 x 0.14 sole and
 # the finger triangle), as the bundled default plan states them in its [limbs] tables
 # ("these equal the built-in defaults").
-with open(DEFAULT_PLAN, "rb") as _f:
-    BUILTIN_VERTICES = {limb: t["vertices"] for limb, t in tomllib.load(_f)["limbs"].items()}
+BUILTIN_VERTICES = {limb: t["vertices"] for limb, t in tomllib.loads(default_plan_bytes().decode())["limbs"].items()}
 LIMBS = tuple(BUILTIN_VERTICES)
 FMI = {limb: _fmi_name(limb) for limb in LIMBS}
 

@@ -6,8 +6,9 @@ exchange in initialization mode), with what the MuJoCo plant needs:
 * the connection table of :mod:`mj_cosim.connections`; the measured-position connections
   are skipped with a note when the generator FMU has no such inputs, and the generator's
   ``measuredPositionsConnected`` parameter is set to true when it has them;
-* the measured normal force passed to the generator is clamped at 0 (see
-  :data:`CLAMP_NEGATIVE_NORMAL_FORCE`);
+* the measured wrenches go to the generator as the plant measures them: a swing toe
+  scraping a block's side reports a negative normal force, which the generator takes as
+  "not in contact" (and logs a warning once per contact);
 * a run ends early ``after_fall`` s after the plant reports ``fallen``, or at the first
   failing FMI call (the error is kept in ``result.meta["error"]``, the rows so far are
   returned): a sweep records it as a failure instead of aborting;
@@ -26,13 +27,6 @@ from mcc_cosim.results import Result
 
 from . import connections as _conn
 from .paths import generator_fmu, plant_fmu
-
-# TODO(remove when the generator accepts negative normal forces): the generator refuses a
-# doStep (fmi2Error) when a limb's measured normal force is below -contactThreshold, which a
-# swing toe scraping a block's side produces in MuJoCo. Until the generator takes a finite
-# negative normal force as "not in contact", the master passes max(f_z, 0) (all contact
-# normals of the plans used here are +z).
-CLAMP_NEGATIVE_NORMAL_FORCE = True
 
 _LOADED = {}
 
@@ -152,13 +146,6 @@ class Master:
             self.targets.setdefault(key, []).append(((c.source, c.type), src.index(c.source_var), c.target_var))
         self.target_blocks = {key: inst[key[0]].block([t[2] for t in items], key[1])
                               for key, items in self.targets.items()}
-        # TODO(remove when the generator accepts negative normal forces): generator inputs
-        # that carry a measured normal force, clamped at 0 in _write
-        self.clamp = {}
-        for key, items in self.targets.items():
-            idx = [j for j, (_, _, var) in enumerate(items) if var.endswith(".measured.force.z")]
-            if idx and key[0] == GENERATOR and CLAMP_NEGATIVE_NORMAL_FORCE:
-                self.clamp[key] = idx
 
     def _read(self, name):
         return {kind: self.rec_blocks[(name, kind)].get() for kind in ("Real", "Integer", "Boolean")}
@@ -168,9 +155,6 @@ class Master:
             key = (name, kind)
             if key in self.targets:
                 out = [values[src[0]][src[1]][i] for src, i, _ in self.targets[key]]
-                # TODO(remove when the generator accepts negative normal forces)
-                for j in self.clamp.get(key, ()):
-                    out[j] = max(out[j], 0.0)
                 self.target_blocks[key].set(out)
 
     def _result(self, rows):

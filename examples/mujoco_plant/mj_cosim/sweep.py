@@ -180,13 +180,18 @@ def write_table(path, rows):
 
 
 def _code_zip(folder):
-    """A zip of the packages a worker needs (mj_cosim and mcc_cosim)."""
+    """A zip of the packages a worker needs (mj_cosim and mcc_cosim), with the bundled
+    default plan that mcc_cosim reads its limbs and polygons from (a remote worker has no
+    checkout: see mcc_cosim.paths.DEFAULT_PLAN)."""
+    from mcc_cosim import paths
+
     here = Path(__file__).resolve().parent
     out = Path(folder) / "mj_cosim_code.zip"
     with zipfile.ZipFile(out, "w") as z:
         for pkg in (here, here.parents[1] / "cosim" / "mcc_cosim"):
             for f in sorted(pkg.glob("*.py")):
                 z.write(f, f"{pkg.name}/{f.name}")
+        z.write(paths.DEFAULT_PLAN, f"mcc_cosim/{paths.DEFAULT_PLAN.name}")
     return out
 
 
