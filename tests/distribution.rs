@@ -3,8 +3,8 @@
 
 use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::distribution::{
-    zmp_on_plane, DistributionError, DistributionResult, DistributionSettings, Distributor, InputField,
-    QpStatus,
+    zmp_on_plane, ActiveSetFailure, DistributionError, DistributionResult, DistributionSettings, Distributor,
+    InputField, QpSolver, QpStatus, KKT_TOL,
 };
 use multicontact_com::generator::limb::LIMB_COUNT;
 use multicontact_com::generator::plan::{Contact, MAX_VERTICES};
@@ -492,17 +492,19 @@ fn tilted_hand_contacts_are_handled_in_their_frames() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// 5. Solver reuse.
+// 5. Warm start and geometry reuse.
 
 #[test]
-fn solver_is_reused_while_the_contacts_do_not_change() {
+fn warm_start_is_kept_per_shape_and_matches_a_cold_solve() {
     let (l, rr) = (sole(0.0, 0.1), sole(0.0, -0.1));
     let contacts = [Some(&l), Some(&rr), None, None];
     let alpha = [ratio(0.9), ratio(0.1), ratio(0.0), ratio(0.0)];
     let mut d = distributor();
     let r = d.solve(&contacts, &vertical_wrench(Vector3::new(0.0, 0.0, 0.0)), &alpha);
     assert_eq!(r.status, QpStatus::Solved);
-    assert_eq!(d.rebuilds(), 1);
+    let cold = d.last_iterations();
+    assert_eq!((d.rebuilds(), d.fallbacks(), d.geometry_updates()), (0, 0, 1));
+    let mut warm_iterations = 0;
     for k in 0..100 {
         let s = k as f64 / 99.0;
         // ZMP between the feet (feasible hull), moving around; the α-split CoPs are ≥ 8 cm
@@ -515,53 +517,63 @@ fn solver_is_reused_while_the_contacts_do_not_change() {
         assert_eq!(r.status, QpStatus::Solved, "cycle {k}: {}", r.status);
         assert_close(&r.zmp, &want, 1e-4, "zmp");
         assert!(((r.total.force.z - desired.force.z) / desired.force.z).abs() <= 1e-6);
+        warm_iterations += d.last_iterations();
         if k % 25 == 0 {
-            // Same answer as a freshly built solver.
+            // Same answer as a cold solve (no warm start) of the same problem.
             let mut fresh = distributor();
             let f = fresh.solve(&contacts, &desired, &alpha);
-            assert_eq!(fresh.rebuilds(), 1);
             for i in 0..2 {
-                assert_close(
-                    &r.limbs[i].force,
-                    &f.limbs[i].force,
-                    1e-6,
-                    "reused vs fresh force",
-                );
+                assert_close(&r.limbs[i].force, &f.limbs[i].force, 1e-9, "warm vs cold force");
                 assert_close(
                     &r.limbs[i].moment,
                     &f.limbs[i].moment,
-                    1e-6,
-                    "reused vs fresh moment",
+                    1e-9,
+                    "warm vs cold moment",
                 );
             }
         }
     }
-    assert_eq!(
-        d.rebuilds(),
-        1,
-        "no rebuild while only the desired wrench / ratios change"
+    println!("cold solve: {cold} least-squares solves; 100 warm cycles: {warm_iterations}");
+    // The warm start carries the working set from cycle to cycle: about one least-squares
+    // solve per cycle instead of a cold build-up of the whole set.
+    assert!(cold >= 8, "cold solve took {cold} least-squares solves");
+    assert!(
+        warm_iterations <= 200,
+        "{warm_iterations} least-squares solves in 100 warm cycles"
     );
-    assert_eq!(d.qp_solves(), 101);
-    // A cheap-path cycle in between does not drop the solver.
+    assert_eq!(
+        d.geometry_updates(),
+        1,
+        "geometry loaded once while only the desired wrench / ratios change"
+    );
+    assert_eq!((d.qp_solves(), d.rebuilds(), d.fallbacks()), (101, 0, 0));
+    // A cheap-path cycle in between keeps the warm start: the next QP is the first one
+    // again, solved from its own optimal working set in one least-squares solve.
     let r = d.solve(
         &contacts,
         &vertical_wrench(Vector3::new(0.0, 0.05, 0.0)),
         &[ratio(0.5), ratio(0.5), ratio(0.0), ratio(0.0)],
     );
     assert_eq!(r.status, QpStatus::NotNeeded);
-    d.solve(&contacts, &vertical_wrench(Vector3::zeros()), &alpha);
-    assert_eq!(d.rebuilds(), 1);
-    assert_eq!(d.geometry_updates(), 0);
-    // Moving a foot keeps the shape: new values of A (update_A), no rebuild.
+    let first = d.solve(&contacts, &vertical_wrench(Vector3::zeros()), &alpha);
+    let again = d.solve(&contacts, &vertical_wrench(Vector3::zeros()), &alpha);
+    assert_eq!(d.last_iterations(), 1, "optimal working set reused");
+    for i in 0..2 {
+        // Equal to round-off: the factorisation order differs from the first solve's.
+        assert_close(&again.limbs[i].force, &first.limbs[i].force, 1e-9, "again");
+        assert_close(&again.limbs[i].moment, &first.limbs[i].moment, 1e-9, "again");
+    }
+    assert_eq!(d.geometry_updates(), 1);
+    // Moving a foot keeps the shape (the working set stays meaningful); new geometry loaded.
     let moved = sole(0.25, -0.1);
     let step = [Some(&l), Some(&moved), None, None];
     let want = vertical_wrench(Vector3::new(0.12, 0.0, 0.0));
     let r = d.solve(&step, &want, &alpha);
     assert_eq!(r.status, QpStatus::Solved);
-    assert_eq!((d.rebuilds(), d.geometry_updates()), (1, 1));
+    assert_eq!(d.geometry_updates(), 2);
     let mut fresh = distributor();
     let f = fresh.solve(&step, &want, &alpha);
-    assert_close(&r.zmp, &f.zmp, 1e-7, "updated geometry vs fresh solver");
+    assert_close(&r.zmp, &f.zmp, 1e-7, "updated geometry vs fresh distributor");
     assert_close(
         &r.zmp,
         &Vector3::new(0.12, 0.0, 0.0),
@@ -572,12 +584,13 @@ fn solver_is_reused_while_the_contacts_do_not_change() {
         assert_close(
             &r.limbs[i].force,
             &f.limbs[i].force,
-            1e-6,
+            1e-9,
             "updated geometry vs fresh force",
         );
     }
-    // Single support is another shape (built once); coming back to double support reuses the
-    // cached double-support solver.
+    // Single support is another shape with its own warm start; coming back to double
+    // support starts from the double-support working set (one least-squares solve, as the
+    // problem is the same as before).
     let single = [Some(&l), None, None, None];
     let one = [ratio(1.0), ratio(0.0), ratio(0.0), ratio(0.0)];
     for k in 0..3 {
@@ -586,14 +599,22 @@ fn solver_is_reused_while_the_contacts_do_not_change() {
                 .status,
             QpStatus::Solved
         );
-        assert_eq!(d.solve(&step, &want, &alpha).status, QpStatus::Solved);
-        assert_eq!(d.rebuilds(), 2, "cycle {k}");
+        let back = d.solve(&step, &want, &alpha);
+        assert_eq!(d.last_iterations(), 1, "cycle {k}");
+        assert_close(
+            &back.limbs[1].force,
+            &r.limbs[1].force,
+            1e-9,
+            "back to double support",
+        );
     }
-    // A clone rebuilds its own solver at its first QP and gives the same result.
+    assert_eq!(d.geometry_updates(), 8);
+    // A clone continues with the same warm starts: the same bits.
     let mut c = d.clone();
-    let r2 = c.solve(&step, &want, &alpha);
-    assert_eq!(c.rebuilds(), 3);
-    assert_close(&r2.zmp, &r.zmp, 1e-9, "clone");
+    let w = vertical_wrench(Vector3::new(0.2, 0.05, 0.0));
+    assert_eq!(c.solve(&step, &w, &alpha), d.solve(&step, &w, &alpha), "clone");
+    assert_eq!(c.last_qp(), d.last_qp());
+    assert_eq!((d.rebuilds(), d.fallbacks(), d.failures()), (0, 0, 0));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -695,8 +716,11 @@ fn clarabel_failure_is_reported_and_the_previous_result_kept() {
     let left = sole(0.0, 0.1);
     let contacts = [Some(&left), None, None, None];
     let alpha = [ratio(1.0), ratio(0.0), ratio(0.0), ratio(0.0)];
+    // The active-set method may make one least-squares solve (not enough for this QP), so
+    // the cycle falls back to clarabel, which may make one iteration (not enough either).
     let settings = DistributionSettings {
         max_iter: 1,
+        active_set_max_iter: 1,
         ..Default::default()
     };
     let mut d = Distributor::new(settings).unwrap();
@@ -713,13 +737,35 @@ fn clarabel_failure_is_reported_and_the_previous_result_kept() {
     assert!(qp_status_code(&r.status) >= 2 && !r.status.is_feasible());
     assert_eq!((r.limbs, r.total, r.zmp), (ok.limbs, ok.total, ok.zmp));
     assert_eq!(*d.last_feasible(), ok);
-    assert_eq!(d.failures(), 1);
+    assert_eq!((d.failures(), d.fallbacks(), d.rebuilds()), (1, 1, 1));
+    assert_eq!(d.last_qp().fallback, Some(ActiveSetFailure::IterationLimit));
+    assert_eq!(d.last_qp().solver, QpSolver::Clarabel);
     assert!(r.status.to_string().contains("MaxIterations"));
-    // Raising the limit (solver rebuilt) solves it.
+    // clarabel alone (the reference solver) reports its own failure, no fallback counted.
+    let mut c = Distributor::new(DistributionSettings {
+        solver: QpSolver::Clarabel,
+        ..settings
+    })
+    .unwrap();
+    let rc = c.solve(&contacts, &vertical_wrench(Vector3::new(0.3, 0.1, 0.0)), &alpha);
+    assert_eq!(rc.status, r.status);
+    assert_eq!((c.failures(), c.fallbacks(), c.rebuilds()), (1, 0, 1));
+    assert_eq!(c.last_qp().fallback, None);
+    // Raising the limits: the active-set method solves it, no clarabel involved.
     d.set_settings(DistributionSettings::default()).unwrap();
     let r = d.solve(&contacts, &vertical_wrench(Vector3::new(0.3, 0.1, 0.0)), &alpha);
     assert_eq!(r.status, QpStatus::Solved);
-    assert_eq!(d.rebuilds(), 2);
+    assert_eq!(d.last_qp().solver, QpSolver::ActiveSet);
+    assert_eq!((d.fallbacks(), d.rebuilds()), (1, 1));
+    // ... and clarabel with its default limit agrees (fresh clarabel solve, 1e-8).
+    c.set_settings(DistributionSettings {
+        solver: QpSolver::Clarabel,
+        ..Default::default()
+    })
+    .unwrap();
+    let rc = c.solve(&contacts, &vertical_wrench(Vector3::new(0.3, 0.1, 0.0)), &alpha);
+    assert_eq!(rc.status, QpStatus::Solved);
+    assert_close(&rc.zmp, &r.zmp, 1e-6, "clarabel vs active set");
 }
 
 #[test]
@@ -770,6 +816,42 @@ fn settings_are_validated_field_by_field() {
         "regularization"
     );
     assert_eq!(field(DistributionSettings { max_iter: 0, ..base }), "max_iter");
+    // The tie-break weights must be positive: with a zero weight the optimum is no longer
+    // unique (the split between limbs would be decided by round-off).
+    assert_eq!(base.moment_ratio_weight, 0.1);
+    assert_eq!(
+        field(DistributionSettings {
+            ratio_weight: 0.0,
+            ..base
+        }),
+        "ratio_weight"
+    );
+    for bad in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+        assert_eq!(
+            field(DistributionSettings {
+                moment_ratio_weight: bad,
+                ..base
+            }),
+            "moment_ratio_weight"
+        );
+    }
+    assert_eq!(
+        field(DistributionSettings {
+            active_set_max_iter: 0,
+            ..base
+        }),
+        "active_set_max_iter"
+    );
+    for bad in [0.0, 1.0, f64::NAN] {
+        assert_eq!(
+            field(DistributionSettings {
+                clarabel_tolerance: bad,
+                ..base
+            }),
+            "clarabel_tolerance"
+        );
+    }
+    assert_eq!(base.solver, QpSolver::ActiveSet);
     let e = Distributor::new(DistributionSettings {
         friction: -1.0,
         ..base
@@ -817,11 +899,13 @@ fn status_codes_are_stable() {
 // 7. Allocations.
 
 #[test]
-fn cheap_path_does_not_allocate_and_qp_resolve_allocations_are_bounded() {
+fn no_cycle_allocates_including_the_first_qp_of_every_contact_shape() {
     let q = quadruped();
     let contacts = [Some(&q[0]), Some(&q[1]), Some(&q[2]), Some(&q[3])];
     let alpha = [ratio(0.3), ratio(0.3), ratio(0.2), ratio(0.2)];
+    let c0 = allocated();
     let mut d = distributor();
+    let built = allocated();
     // At the representative point Σ α_z p_i: every CoP at its contact origin.
     let inside = vertical_wrench(Vector3::new(0.22, 0.0, 0.04));
     assert_eq!(d.solve(&contacts, &inside, &alpha).status, QpStatus::NotNeeded);
@@ -838,50 +922,79 @@ fn cheap_path_does_not_allocate_and_qp_resolve_allocations_are_bounded() {
         "cheap path allocated"
     );
 
-    // QP path: first solve builds the solver (allocates), re-solves reuse it.
+    // QP path: the first QP of this shape, re-solves, and new geometries of the shape.
     let outside = |k: usize| vertical_wrench(Vector3::new(0.9 + 0.001 * k as f64, 0.0, 0.04));
     let b0 = allocated();
     assert_eq!(d.solve(&contacts, &outside(0), &alpha).status, QpStatus::Solved);
-    let b1 = allocated();
-    let n = 20;
-    for k in 1..=n {
+    assert_eq!(d.last_qp().solver, QpSolver::ActiveSet);
+    for k in 1..=20 {
         assert_eq!(d.solve(&contacts, &outside(k), &alpha).status, QpStatus::Solved);
     }
-    let b2 = allocated();
-    assert_eq!(d.rebuilds(), 1);
-    let per_solve = ((b2.0 - b1.0) as f64 / n as f64, (b2.1 - b1.1) as f64 / n as f64);
-    // New geometry of the same shape (a hand moves): update_A + re-solve.
     let mut moved = q[2].clone();
-    let mut m = 0;
-    let c0 = allocated();
     for k in 0..10 {
         moved.position.x = 0.55 + 0.01 * (k + 1) as f64;
         let contacts = [Some(&q[0]), Some(&q[1]), Some(&moved), Some(&q[3])];
         assert_eq!(d.solve(&contacts, &outside(k), &alpha).status, QpStatus::Solved);
-        m += 1;
     }
-    let c1 = allocated();
-    assert_eq!((d.rebuilds(), d.geometry_updates()), (1, 10));
-    let per_update = ((c1.0 - c0.0) as f64 / m as f64, (c1.1 - c0.1) as f64 / m as f64);
+    assert_eq!(allocated(), b0, "QP cycles allocated");
+
+    // The first QP of every other shape: single supports, hands only, three limbs, the
+    // largest polygons (8 vertices, 4 limbs: 128 λ) and tilted contacts.
+    let tilt = (Rotation3::from_axis_angle(&Vector3::y_axis(), -0.4)
+        * Rotation3::from_axis_angle(&Vector3::x_axis(), 0.2))
+    .into_inner();
+    let octagon: Vec<[f64; 2]> = (0..MAX_VERTICES)
+        .map(|k| {
+            let a = 2.0 * std::f64::consts::PI * k as f64 / MAX_VERTICES as f64;
+            [0.1 * a.cos(), 0.06 * a.sin()]
+        })
+        .collect();
+    let big = [
+        contact(Vector3::new(0.0, 0.1, 0.0), Matrix3::identity(), &octagon),
+        contact(Vector3::new(0.0, -0.1, 0.0), Matrix3::identity(), &octagon),
+        contact(Vector3::new(0.5, 0.25, 0.4), tilt, &octagon),
+        contact(Vector3::new(0.5, -0.25, 0.4), tilt, &octagon),
+    ];
+    let shapes: [[Option<&Contact>; LIMB_COUNT]; 7] = [
+        [Some(&q[0]), None, None, None],
+        [None, Some(&q[1]), None, None],
+        [None, None, Some(&q[2]), Some(&q[3])],
+        [Some(&q[0]), Some(&q[1]), Some(&q[2]), None],
+        [Some(&big[0]), Some(&big[1]), Some(&big[2]), Some(&big[3])],
+        [Some(&big[0]), None, Some(&big[2]), None],
+        [Some(&q[0]), Some(&q[1]), None, None],
+    ];
+    let b0 = allocated();
+    let mut cold_max = 0;
+    for (n, set) in shapes.iter().enumerate() {
+        let mut a = [Vector3::zeros(); LIMB_COUNT];
+        let k = set.iter().flatten().count() as f64;
+        for (ai, c) in a.iter_mut().zip(set) {
+            if c.is_some() {
+                *ai = ratio(1.0 / k);
+            }
+        }
+        // Tangential force, yaw moment and a ZMP just outside the feet: many edges active.
+        let f = Vector3::new(0.3 * MASS * G, -0.2 * MASS * G, MASS * G);
+        let zmp = Vector3::new(0.15, 0.05, 0.0);
+        let w = Wrench {
+            force: f,
+            moment: zmp.cross(&f) + Vector3::new(0.0, 0.0, 8.0),
+        };
+        let r = d.solve(set, &w, &a);
+        assert_eq!(r.status, QpStatus::Solved, "shape {n}");
+        cold_max = cold_max.max(d.last_iterations());
+    }
+    let b1 = allocated();
     println!(
-        "QP 4 limbs (4+4+3+3 vertices, 56 λ): solver build {} allocations / {} bytes; \
-         re-solve {:.1} allocations / {:.0} bytes per cycle; new geometry (update_A) + re-solve \
-         {:.1} allocations / {:.0} bytes per cycle (all inside clarabel's solve)",
-        b1.0 - b0.0,
-        b1.1 - b0.1,
-        per_solve.0,
-        per_solve.1,
-        per_update.0,
-        per_update.1
+        "Distributor::new: {} allocations / {} bytes; QP cycles: {} allocations; largest cold \
+         solve {cold_max} least-squares solves",
+        built.0 - c0.0,
+        built.1 - c0.1,
+        b1.0 - b0.0
     );
-    assert!(
-        per_solve.0 <= 2.0 && per_solve.1 <= 2048.0,
-        "QP re-solve allocates {per_solve:?}"
-    );
-    assert!(
-        per_update.0 <= 2.0 && per_update.1 <= 2048.0,
-        "QP geometry update allocates {per_update:?}"
-    );
+    assert_eq!(b1, b0, "the first QP of a new contact shape allocated");
+    assert_eq!((d.fallbacks(), d.rebuilds()), (0, 0));
 
     // Failure path with invalid input does not allocate either.
     let mut bad = inside;
@@ -890,6 +1003,20 @@ fn cheap_path_does_not_allocate_and_qp_resolve_allocations_are_bounded() {
     let r = d.solve(&contacts, &bad, &alpha);
     assert_eq!(allocated(), c0);
     assert_eq!(qp_status_code(&r.status), 2);
+
+    // A clarabel fallback allocates (documented): the counters tell such cycles apart.
+    let mut f = Distributor::new(DistributionSettings {
+        active_set_max_iter: 1,
+        ..*d.settings()
+    })
+    .unwrap();
+    let c0 = allocated();
+    assert_eq!(f.solve(&contacts, &outside(50), &alpha).status, QpStatus::Solved);
+    assert!(
+        allocated().0 > c0.0,
+        "the clarabel fallback is expected to allocate"
+    );
+    assert_eq!((f.fallbacks(), f.rebuilds()), (1, 1));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1161,9 +1288,9 @@ fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
         }
     }
     println!(
-        "sweep: {solved} QPs, {cheap} cheap, {} solver builds, {} geometry updates; \
+        "sweep: {solved} QPs, {cheap} cheap, {} fallbacks, {} geometry updates; \
          worst realisable errors: force {:.1e} (relative), moment {:.1e} m",
-        d.rebuilds(),
+        d.fallbacks(),
         d.geometry_updates(),
         worst.0,
         worst.1
@@ -1172,8 +1299,10 @@ fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
         solved > 60 && cheap > 0,
         "sweep must exercise both paths ({solved} QPs, {cheap} cheap)"
     );
-    // Configurations 2 and 3 share a shape: their switches go through update_A.
-    assert_eq!(d.rebuilds(), 3);
+    // Every QP solved by the active-set method (no clarabel fallback); the configurations
+    // change from case to case, so the geometry is reloaded often.
+    assert_eq!((d.rebuilds(), d.fallbacks()), (0, 0));
+    assert_eq!((verify.rebuilds(), verify.fallbacks()), (0, 0));
     assert!(d.geometry_updates() > 20);
 }
 
@@ -1196,13 +1325,14 @@ fn serde_round_trip_keeps_the_last_feasible_result() {
     assert_eq!(back.last_feasible(), d.last_feasible());
     assert_eq!(back.last_failure(), Some(failed.status));
     assert_eq!(back.settings(), d.settings());
-    assert_eq!((back.rebuilds(), back.qp_solves(), back.failures()), (1, 1, 1));
+    assert_eq!((back.rebuilds(), back.qp_solves(), back.failures()), (0, 1, 1));
     assert_eq!(back.vertex_forces(0), d.vertex_forces(0));
-    // The restored distributor rebuilds its solver and answers the same.
+    assert_eq!(back.last_qp(), d.last_qp());
+    // The restored distributor (warm start included) answers bit for bit the same.
     let w = vertical_wrench(Vector3::new(0.05, -0.01, 0.0));
     let (a, b) = (d.solve(&contacts, &w, &alpha), back.solve(&contacts, &w, &alpha));
-    assert_eq!(back.rebuilds(), 2);
-    assert_close(&a.zmp, &b.zmp, 1e-9, "restored");
+    assert_eq!(a, b, "restored");
+    assert_eq!(back.vertex_forces(1), d.vertex_forces(1));
     // A clarabel status survives the round trip too.
     let s = QpStatus::Failed(clarabel::solver::SolverStatus::InsufficientProgress);
     let t: QpStatus = postcard::from_bytes(&postcard::to_allocvec(&s).unwrap()).unwrap();

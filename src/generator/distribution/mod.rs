@@ -93,57 +93,98 @@
 //! `check` (the cheap check, realised wrench and ZMP), `qp` (the QP assembled for clarabel),
 //! this file (the [`Distributor`]: cache of solvers, the path from check to QP).
 
+mod active_set;
 mod check;
 mod contact;
+mod problem;
 mod qp;
 mod settings;
 mod status;
 
+pub use active_set::KKT_TOL;
 pub use check::zmp_on_plane;
 pub use clarabel::solver::SolverStatus;
 pub use contact::{ContactSet, PYRAMID_EDGES};
-pub use qp::MAX_CACHED_SOLVERS;
-pub use settings::{DistributionError, DistributionSettings, WRENCH_COMPONENTS};
-pub use status::{DistributionResult, InputField, QpStatus};
+pub use settings::{
+    DistributionError, DistributionSettings, QpSolver, ACTIVE_SET_MAX_ITER_DEFAULT,
+    MOMENT_RATIO_WEIGHT_DEFAULT, WRENCH_COMPONENTS,
+};
+pub use status::{ActiveSetFailure, DistributionResult, InputField, QpInfo, QpStatus};
 
 use super::limb::LIMB_COUNT;
 use super::plan::MAX_VERTICES;
 use super::wrench::{self, Wrench};
+use active_set::ActiveSet;
 use check::{limb_feasible, representative_point, total_wrench};
 use contact::{pyramid_edges, same_config, validate_contact, LimbGeom};
 use nalgebra::Vector3;
-use qp::{Qp, Shape};
+use problem::{Problem, Shape, MAX_LAMBDA, MAX_ROWS};
+
+/// Most contact shapes (the limbs in contact and their vertex counts) whose warm-start
+/// working set is kept at once (the least recently used is replaced). A walking plan uses a
+/// handful of shapes (double support, each single support, quadruped phases).
+pub const MAX_CACHED_SOLVERS: usize = 8;
+
+/// Largest warm-start working set (never more than the rows of C).
+const MAX_WARM: usize = MAX_ROWS;
+
+/// The passive set an active-set solve of one contact shape ended with: the next solve of
+/// that shape starts from it. Part of the serde state (it influences later results).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+struct WarmStart {
+    shape: Shape,
+    len: u8,
+    set: [u8; MAX_WARM],
+    /// Value of the QP counter when last used (least-recently-used replacement).
+    last_used: u64,
+}
+
+impl WarmStart {
+    fn set(&self) -> &[u8] {
+        &self.set[..(self.len as usize).min(MAX_WARM)]
+    }
+}
+
+/// Scratch storage of the QP path, allocated once at construction: the problem data and the
+/// active-set workspace. Everything in it is recomputed from the inputs (and the warm start)
+/// each QP, so it is not part of the state.
+#[derive(Clone)]
+struct Scratch {
+    problem: Problem,
+    active: ActiveSet,
+    /// λ of a clarabel solve.
+    lambda: [f64; MAX_LAMBDA],
+}
 
 /// Optimization-based force distribution: built once, reused every control cycle.
 ///
-/// Owns the clarabel solvers (up to [`MAX_CACHED_SOLVERS`], one per contact shape), their
-/// in-place update buffers and the last feasible result.
-///
-/// `Clone` and serde (FMU state save/restore) carry the settings, the last feasible result,
-/// the vertex forces and the counters, but not the clarabel solvers (which support neither):
-/// a clone or a restored distributor rebuilds its solvers when it needs them (counted in
-/// [`Distributor::rebuilds`]); the results are the same.
+/// `Clone` and serde (FMU state save/restore) carry everything that influences later results:
+/// the settings, the warm-start working sets of the active-set method, the last feasible
+/// result, the vertex forces, the diagnostics and the counters. The scratch storage (problem
+/// data, factorisation workspace) is recomputed from the inputs every QP, so a clone or a
+/// restored distributor continues bit-identically.
 pub struct Distributor {
     settings: DistributionSettings,
     /// Pyramid edges ê_k in the limb frame (eq. 6).
     edges_local: [Vector3<f64>; PYRAMID_EDGES],
     /// Last validated contact geometry (skips re-validation while unchanged).
     validated: Option<[Option<LimbGeom>; LIMB_COUNT]>,
-    /// Solver cache, capacity [`MAX_CACHED_SOLVERS`] reserved up front.
-    cache: Vec<Qp>,
+    scratch: Box<Scratch>,
+    warm: [WarmStart; MAX_CACHED_SOLVERS],
     vertex_forces: [[Vector3<f64>; MAX_VERTICES]; LIMB_COUNT],
     vertex_count: [usize; LIMB_COUNT],
     last_feasible: DistributionResult,
     last_failure: Option<QpStatus>,
-    last_iterations: u32,
+    last_qp: QpInfo,
     rebuilds: u64,
     geometry_updates: u64,
     qp_solves: u64,
     failures: u64,
+    fallbacks: u64,
 }
 
 impl Clone for Distributor {
-    /// Everything but the clarabel solvers, which the clone rebuilds when needed.
+    /// Everything but the scratch storage, which the clone recomputes at its next QP.
     fn clone(&self) -> Self {
         let mut d = Distributor::restore(self.snapshot());
         d.validated = self.validated;
@@ -169,81 +210,99 @@ impl std::fmt::Debug for Distributor {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Distributor")
             .field("settings", &self.settings)
-            .field("cached_solvers", &self.cache.len())
             .field("last_feasible", &self.last_feasible)
             .field("last_failure", &self.last_failure)
+            .field("last_qp", &self.last_qp)
             .field("rebuilds", &self.rebuilds)
             .field("geometry_updates", &self.geometry_updates)
             .field("qp_solves", &self.qp_solves)
             .field("failures", &self.failures)
+            .field("fallbacks", &self.fallbacks)
             .finish()
     }
 }
 
-/// What `Clone` and serde keep of a [`Distributor`] (everything but the solvers).
+/// What `Clone` and serde keep of a [`Distributor`] (everything but the scratch storage).
 #[derive(Clone, Copy, serde::Serialize, serde::Deserialize)]
 struct Snapshot {
     settings: DistributionSettings,
+    warm: [WarmStart; MAX_CACHED_SOLVERS],
     last_feasible: DistributionResult,
     vertex_forces: [[Vector3<f64>; MAX_VERTICES]; LIMB_COUNT],
     vertex_count: [usize; LIMB_COUNT],
     last_failure: Option<QpStatus>,
-    last_iterations: u32,
+    last_qp: QpInfo,
     rebuilds: u64,
     geometry_updates: u64,
     qp_solves: u64,
     failures: u64,
+    fallbacks: u64,
 }
 
 impl Distributor {
-    /// Build a distributor (no solver yet: one is built at the first QP of each contact shape).
+    /// Build a distributor; all storage of the QP path is allocated here (a QP cycle of the
+    /// active-set method allocates nothing, also for a contact shape met for the first time).
     pub fn new(settings: DistributionSettings) -> Result<Self, DistributionError> {
         settings.validate()?;
         Ok(Distributor::restore(Snapshot {
             settings,
+            warm: [WarmStart::default(); MAX_CACHED_SOLVERS],
             last_feasible: DistributionResult::default(),
             vertex_forces: [[Vector3::zeros(); MAX_VERTICES]; LIMB_COUNT],
             vertex_count: [0; LIMB_COUNT],
             last_failure: None,
-            last_iterations: 0,
+            last_qp: QpInfo::default(),
             rebuilds: 0,
             geometry_updates: 0,
             qp_solves: 0,
             failures: 0,
+            fallbacks: 0,
         }))
     }
 
     fn snapshot(&self) -> Snapshot {
         Snapshot {
             settings: self.settings,
+            warm: self.warm,
             last_feasible: self.last_feasible,
             vertex_forces: self.vertex_forces,
             vertex_count: self.vertex_count,
             last_failure: self.last_failure,
-            last_iterations: self.last_iterations,
+            last_qp: self.last_qp,
             rebuilds: self.rebuilds,
             geometry_updates: self.geometry_updates,
             qp_solves: self.qp_solves,
             failures: self.failures,
+            fallbacks: self.fallbacks,
         }
     }
 
-    /// Restore from a snapshot whose settings are valid (no solver: built when needed).
+    /// Restore from a snapshot whose settings are valid (fresh scratch storage).
     fn restore(s: Snapshot) -> Self {
+        let mut warm = s.warm;
+        for w in &mut warm {
+            w.len = w.len.min(MAX_WARM as u8);
+        }
         Distributor {
             settings: s.settings,
             edges_local: pyramid_edges(s.settings.friction),
             validated: None,
-            cache: Vec::with_capacity(MAX_CACHED_SOLVERS),
+            scratch: Box::new(Scratch {
+                problem: Problem::new(),
+                active: ActiveSet::new(),
+                lambda: [0.0; MAX_LAMBDA],
+            }),
+            warm,
             vertex_forces: s.vertex_forces,
             vertex_count: s.vertex_count.map(|n| n.min(MAX_VERTICES)),
             last_feasible: s.last_feasible,
             last_failure: s.last_failure,
-            last_iterations: s.last_iterations,
+            last_qp: s.last_qp,
             rebuilds: s.rebuilds,
             geometry_updates: s.geometry_updates,
             qp_solves: s.qp_solves,
             failures: s.failures,
+            fallbacks: s.fallbacks,
         }
     }
 
@@ -252,20 +311,21 @@ impl Distributor {
         &self.settings
     }
 
-    /// Replace the settings (validated first; on error nothing changes). All cached solvers
-    /// are dropped if anything changed (rebuilt at the next QP of each shape).
+    /// Replace the settings (validated first; on error nothing changes). The warm-start sets
+    /// are kept (a warm start is only a starting guess).
     pub fn set_settings(&mut self, settings: DistributionSettings) -> Result<(), DistributionError> {
         settings.validate()?;
         if settings != self.settings {
             self.settings = settings;
             self.edges_local = pyramid_edges(settings.friction);
-            self.cache.clear();
+            // The loaded geometry holds the edges of the old μ.
+            self.scratch.problem.key = None;
         }
         Ok(())
     }
 
     /// Change the friction coefficient μ (eq. 6), e.g. a tunable FMU parameter. Must be finite
-    /// and > 0; on error nothing changes. Solvers are rebuilt at the next QP if μ changed.
+    /// and > 0; on error nothing changes.
     pub fn set_friction(&mut self, friction: f64) -> Result<(), DistributionError> {
         self.set_settings(DistributionSettings {
             friction,
@@ -273,15 +333,15 @@ impl Distributor {
         })
     }
 
-    /// How many clarabel solvers were built: once per contact shape (set of limbs in contact
-    /// and their vertex counts) while it stays in the cache, after a settings change, and
-    /// after a clarabel panic.
+    /// How many clarabel solvers were built: one per fallback and per QP with
+    /// [`QpSolver::Clarabel`] (each is built fresh and dropped after its solve).
     pub fn rebuilds(&self) -> u64 {
         self.rebuilds
     }
 
-    /// How many times a cached solver got a new contact geometry (positions, rotations or
-    /// polygons of the same shape) through clarabel's in-place `update_A` instead of a rebuild.
+    /// How many times a new contact geometry (limbs in contact, positions, rotations,
+    /// polygons, or μ) was loaded into the QP data. A QP with the same contacts as the
+    /// previous one reuses the loaded geometry.
     pub fn geometry_updates(&self) -> u64 {
         self.geometry_updates
     }
@@ -296,14 +356,26 @@ impl Distributor {
         self.failures
     }
 
+    /// How many QPs the active-set method handed to clarabel (iteration cap, singular working
+    /// set, non-finite value or KKT residual above the bound; see [`QpInfo::fallback`]).
+    pub fn fallbacks(&self) -> u64 {
+        self.fallbacks
+    }
+
     /// Status of the most recent failure, if any (the "log" of failures).
     pub fn last_failure(&self) -> Option<QpStatus> {
         self.last_failure
     }
 
-    /// clarabel iterations of the most recent QP.
+    /// Iterations of the most recent QP: active-set least-squares solves, or clarabel
+    /// iterations for a clarabel solve.
     pub fn last_iterations(&self) -> u32 {
-        self.last_iterations
+        self.last_qp.iterations
+    }
+
+    /// Diagnostics of the most recent QP.
+    pub fn last_qp(&self) -> &QpInfo {
+        &self.last_qp
     }
 
     /// The last feasible result (what a failure returns).
@@ -331,9 +403,8 @@ impl Distributor {
     ///    and the yaw moment beyond cop × f within what the friction slack surely produces
     ///    (constructive bound with the CoP's barycentric weights in a fan triangle). All pass
     ///    → `NotNeeded` and the α-split unchanged.
-    /// 3. Otherwise the QP of the module docs → `Solved`, or a failure status with the last
-    ///    feasible result. The solver of the contact shape is reused (built only the first
-    ///    time the shape is met); a new geometry of the same shape is loaded with `update_A`.
+    /// 3. Otherwise the QP of the module docs → `Solved` (by the active-set method, or by
+    ///    clarabel as a counted fallback), or a failure status with the last feasible result.
     pub fn solve(
         &mut self,
         contacts: &ContactSet,
@@ -372,7 +443,7 @@ impl Distributor {
         if contacts.iter().all(|c| c.is_none()) {
             return self.fail(QpStatus::NoContact);
         }
-        let mut r = self.solve_qp(contacts, desired, alpha, &position, rep, z_ref);
+        let mut r = self.solve_qp(contacts, desired, &split, &position, rep, z_ref);
         r.feasible_input = feasible;
         r
     }
@@ -432,67 +503,144 @@ impl Distributor {
         Ok(())
     }
 
-    /// Index in the cache of a solver loaded with `contacts` (reused, updated or built).
-    fn prepare(&mut self, contacts: &ContactSet) -> Result<usize, QpStatus> {
-        let shape = Shape::of(contacts);
-        if let Some(i) = self.cache.iter().position(|q| q.shape == shape) {
-            if same_config(&self.cache[i].geom.key, contacts) {
-                return Ok(i);
-            }
-            if self.cache[i].set_geometry(contacts, &self.edges_local) {
-                self.geometry_updates += 1;
-                return Ok(i);
-            }
-            // clarabel refused the update: rebuild this shape.
-            self.cache.swap_remove(i);
-        }
-        let qp = Qp::build(contacts, &self.settings, &self.edges_local)?;
-        self.rebuilds += 1;
-        if self.cache.len() < MAX_CACHED_SOLVERS {
-            self.cache.push(qp);
-            Ok(self.cache.len() - 1)
-        } else {
-            let lru = (0..self.cache.len())
-                .min_by_key(|&i| self.cache[i].last_used)
-                .unwrap_or(0);
-            self.cache[lru] = qp;
-            Ok(lru)
-        }
+    /// Warm-start slot of `shape`, if one is kept.
+    fn warm_slot(&self, shape: Shape) -> Option<usize> {
+        self.warm.iter().position(|w| w.len > 0 && w.shape == shape)
+    }
+
+    /// Keep `set` as the warm start of `shape` (its slot, a free one, or the least recently
+    /// used; ties by position, so the choice is deterministic).
+    fn store_warm(&mut self, shape: Shape, set: &[u8]) {
+        let i = self.warm_slot(shape).unwrap_or_else(|| {
+            (0..MAX_CACHED_SOLVERS)
+                .min_by_key(|&i| (self.warm[i].len > 0, self.warm[i].last_used))
+                .unwrap_or(0)
+        });
+        let w = &mut self.warm[i];
+        w.shape = shape;
+        w.len = set.len().min(MAX_WARM) as u8;
+        w.set[..w.len as usize].copy_from_slice(&set[..w.len as usize]);
+        w.last_used = self.qp_solves;
     }
 
     fn solve_qp(
         &mut self,
         contacts: &ContactSet,
         desired: &Wrench,
-        alpha: &[Vector3<f64>; LIMB_COUNT],
+        split: &[Wrench; LIMB_COUNT],
         position: &[Vector3<f64>; LIMB_COUNT],
         rep: Vector3<f64>,
         z_ref: f64,
     ) -> DistributionResult {
         self.qp_solves += 1;
-        let idx = match self.prepare(contacts) {
-            Ok(i) => i,
-            Err(status) => return self.fail(status),
+        let loaded = match &self.scratch.problem.key {
+            Some(key) => same_config(key, contacts),
+            None => false,
         };
-        let qp = &mut self.cache[idx];
-        qp.last_used = self.qp_solves;
-        let scale = match qp.load(desired, alpha, z_ref, rep, &self.settings) {
-            Ok(s) => s,
-            Err(status) => return self.fail(status),
-        };
-        let run = qp.run();
-        if run == Err(QpStatus::Panicked) {
-            // The solver may be broken: dropped, rebuilt at the next QP of this shape.
-            self.cache.swap_remove(idx);
-            return self.fail(QpStatus::Panicked);
+        if !loaded {
+            self.scratch.problem.load_geometry(contacts, &self.edges_local);
+            self.geometry_updates += 1;
         }
-        self.last_iterations = qp.iterations();
-        if let Err(status) = run {
-            return self.fail(status);
+        let settings = self.settings;
+        self.scratch
+            .problem
+            .load_cycle(desired, split, z_ref, rep, &settings);
+        let shape = self.scratch.problem.shape;
+        let mut fallback = None;
+        if settings.solver == QpSolver::ActiveSet {
+            let slot = self.warm_slot(shape);
+            let mut warm = [0u8; MAX_WARM];
+            let n_warm = slot.map_or(0, |i| {
+                let s = self.warm[i].set();
+                warm[..s.len()].copy_from_slice(s);
+                s.len()
+            });
+            let Scratch { problem, active, .. } = &mut *self.scratch;
+            match active.solve(problem, &warm[..n_warm], settings.active_set_max_iter) {
+                Ok(report) => {
+                    let mut set = [0u8; MAX_WARM];
+                    let n = active.passive().len().min(MAX_WARM);
+                    set[..n].copy_from_slice(&active.passive()[..n]);
+                    self.store_warm(shape, &set[..n]);
+                    self.last_qp = QpInfo {
+                        solver: QpSolver::ActiveSet,
+                        iterations: report.iterations,
+                        passive: n as u32,
+                        objective: report.objective,
+                        kkt_residual: Some(report.kkt),
+                        fallback: None,
+                    };
+                    return self.finish(false, contacts, position, rep, z_ref);
+                }
+                Err(reason) => {
+                    // Deterministic continuation: this shape starts cold next time.
+                    if let Some(i) = slot {
+                        self.warm[i].len = 0;
+                    }
+                    self.fallbacks += 1;
+                    fallback = Some(reason);
+                }
+            }
         }
-        let Some((limbs, vf, vc)) = self.cache[idx].limb_wrenches(contacts, scale) else {
-            return self.fail(QpStatus::NonFiniteSolution);
-        };
+        self.rebuilds += 1;
+        let Scratch { problem, lambda, .. } = &mut *self.scratch;
+        match qp::solve(problem, &settings, lambda) {
+            Ok(iterations) => {
+                let y = problem.limb_wrenches_dense(lambda);
+                let mut r = [0.0; MAX_ROWS];
+                problem.residual(&y, &mut r);
+                self.last_qp = QpInfo {
+                    solver: QpSolver::Clarabel,
+                    iterations,
+                    passive: lambda[..problem.n].iter().filter(|&&v| v > 0.0).count() as u32,
+                    objective: r[..problem.m].iter().map(|v| v * v).sum(),
+                    kkt_residual: None,
+                    fallback,
+                };
+                self.finish(true, contacts, position, rep, z_ref)
+            }
+            Err(status) => {
+                self.last_qp = QpInfo {
+                    solver: QpSolver::Clarabel,
+                    fallback,
+                    ..QpInfo::default()
+                };
+                self.fail(status)
+            }
+        }
+    }
+
+    /// Vertex forces (eq. 6), limb wrenches (eq. 8), total wrench (eq. 9) and feasible ZMP of
+    /// the solution (λ of clarabel if `clarabel`, else of the active-set method), λ
+    /// multiplied back by the scale.
+    fn finish(
+        &mut self,
+        clarabel: bool,
+        contacts: &ContactSet,
+        position: &[Vector3<f64>; LIMB_COUNT],
+        rep: Vector3<f64>,
+        z_ref: f64,
+    ) -> DistributionResult {
+        let s = &*self.scratch;
+        let p = &s.problem;
+        let x = if clarabel { &s.lambda } else { &s.active.x };
+        let mut limbs = [Wrench::default(); LIMB_COUNT];
+        let mut vf = [[Vector3::zeros(); MAX_VERTICES]; LIMB_COUNT];
+        let mut vc = [0usize; LIMB_COUNT];
+        for (i, c) in contacts.iter().enumerate() {
+            let Some(c) = c else { continue };
+            vc[i] = c.n_vertices;
+            for j in 0..c.n_vertices {
+                let mut f = Vector3::zeros();
+                for k in 0..PYRAMID_EDGES {
+                    let lambda = x[p.offset[i] + PYRAMID_EDGES * j + k] * p.scale;
+                    f += p.edges[i][k] * lambda;
+                }
+                vf[i][j] = f;
+                limbs[i].force += f;
+                limbs[i].moment += p.arm[i][j].cross(&f);
+            }
+        }
         let total = total_wrench(&limbs, position);
         if !(total
             .force

@@ -3,6 +3,7 @@
 
 use super::super::limb::LIMB_COUNT;
 use super::super::wrench::Wrench;
+use super::settings::QpSolver;
 use clarabel::solver::SolverStatus;
 use nalgebra::Vector3;
 
@@ -137,4 +138,37 @@ pub struct DistributionResult {
     /// `NotNeeded`, or a QP run anyway with [`DistributionSettings::always_solve`], whatever
     /// its outcome); `false` when the check rejected it or the input was invalid.
     pub feasible_input: bool,
+}
+
+/// Why the active-set method did not deliver a solution (the cycle was then solved by
+/// clarabel: a fallback).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum ActiveSetFailure {
+    /// The iteration cap (`DistributionSettings::active_set_max_iter`) was reached.
+    IterationLimit,
+    /// A column chosen to enter was numerically dependent on the passive set, or the
+    /// passive set outgrew its capacity.
+    SingularWorkingSet,
+    /// A non-finite value appeared.
+    NonFinite,
+    /// The KKT residual recomputed at the end exceeded the acceptance bound.
+    KktResidual,
+}
+
+/// Diagnostics of the most recent QP ([`Distributor::last_qp`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct QpInfo {
+    /// Solver that produced the result (clarabel also for a fallback).
+    pub solver: QpSolver,
+    /// Active-set least-squares solves, or clarabel iterations.
+    pub iterations: u32,
+    /// Number of positive λ (the passive set of the active-set method).
+    pub passive: u32,
+    /// Normalised objective ‖C λ − d‖² of the module docs (without the ε term).
+    pub objective: f64,
+    /// Relative KKT residual of an active-set solution (at most the documented acceptance
+    /// bound); `None` for clarabel.
+    pub kkt_residual: Option<f64>,
+    /// Why the active-set method was not used this time, if it fell back to clarabel.
+    pub fallback: Option<ActiveSetFailure>,
 }
