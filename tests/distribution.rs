@@ -1,14 +1,19 @@
 //! Feasible ZMP by optimization-based force distribution (paper §IV-A, eq. 4-9):
-//! cheap check, QP with clarabel, solver reuse, failure path, allocations.
+//! cheap check, QP (warm-started active-set method; clarabel as reference and fallback),
+//! warm start, failure path, allocations, deterministic state, the tie-break.
+
+mod common;
 
 use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::distribution::{
     zmp_on_plane, ActiveSetFailure, DistributionError, DistributionResult, DistributionSettings, Distributor,
-    InputField, QpSolver, QpStatus, KKT_TOL,
+    InputField, QpSolver, QpStatus, ACTIVE_SET_MAX_ITER_DEFAULT, KKT_TOL,
 };
 use multicontact_com::generator::limb::LIMB_COUNT;
-use multicontact_com::generator::plan::{Contact, MAX_VERTICES};
+use multicontact_com::generator::params::Params;
+use multicontact_com::generator::plan::{Contact, Plan, MAX_VERTICES};
 use multicontact_com::generator::wrench::{centroidal_wrench, distribute, Wrench};
+use multicontact_com::generator::{Generator, Output, StepInput};
 use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -1096,7 +1101,7 @@ fn report_qp_timing() {
         batches.sort_by(|a, b| a.total_cmp(b));
         println!(
             "{name}: thread CPU time per QP cycle: best batch {:.1} µs, median batch {:.1} µs, worst batch {:.1} µs; \
-             {:.1} clarabel iterations",
+             {:.1} active-set least-squares solves (benches/qp.rs times them properly)",
             batches[0],
             batches[batches.len() / 2],
             batches[batches.len() - 1],
@@ -1229,6 +1234,17 @@ fn random_sweep_reproduces_realisable_wrenches_and_keeps_every_invariant() {
                     1e-6 * scale,
                     "accepted split realisable: force",
                 );
+                // The optimum is unique and a realisable α-split has zero cost: the forced QP
+                // returns the α-split itself, limb by limb (moments included).
+                for i in 0..LIMB_COUNT {
+                    assert_close(&v.limbs[i].force, &r.limbs[i].force, 1e-6 * scale, "QP = α-split");
+                    assert_close(
+                        &v.limbs[i].moment,
+                        &r.limbs[i].moment,
+                        1e-6 * scale,
+                        "QP = α-split",
+                    );
+                }
                 assert_close(
                     &v.total.moment,
                     &desired.moment,
@@ -1345,4 +1361,618 @@ fn serde_round_trip_keeps_the_last_feasible_result() {
     let at = bytes.windows(8).position(|w| w == mu).unwrap();
     bytes[at..at + 8].copy_from_slice(&(-1.0f64).to_le_bytes());
     assert!(postcard::from_bytes::<Distributor>(&bytes).is_err());
+}
+
+// ---------------------------------------------------------------------------------------------
+// The active-set method against clarabel (issue 10): random contact configurations and the
+// QPs of the generator's scenarios; KKT conditions checked from the limb wrenches alone.
+
+/// Optimality of limb wrenches for the QP of the module docs, evaluated here from the
+/// documented objective (independently of the solver code), in normalised units:
+/// J = Σ w_f² (F − f_d)² + Σ w_n² (N_δ − n_δ)² + ρ Σ ‖f_i − α_i f_d‖² + ρ_n Σ ‖n_i − n_i^α‖²
+/// (everything divided by the scale s). With g_i = ∂J/∂(f_i, n_i), the gradient with respect
+/// to a pyramid edge magnitude is ∂J/∂λ = e · (g_f + g_n × R v), and the complementarity
+/// Σ λ ∂J/∂λ = Σ_i g_i · (f_i, n_i) needs no λ.
+#[derive(Debug)]
+struct Kkt {
+    objective: f64,
+    /// min over all edges of ∂J/∂λ (dual feasibility: ≥ 0 up to round-off).
+    min_gradient: f64,
+    /// Σ λ ∂J/∂λ (0 at the optimum).
+    complementarity: f64,
+}
+
+fn kkt(
+    s: &DistributionSettings,
+    contacts: &[Option<&Contact>; LIMB_COUNT],
+    desired: &Wrench,
+    alpha: &[Vector3<f64>; LIMB_COUNT],
+    limbs: &[Wrench; LIMB_COUNT],
+) -> Kkt {
+    let mut position = [Vector3::zeros(); LIMB_COUNT];
+    let (mut c, mut n_points) = (Vector3::zeros(), 0.0);
+    let (mut num, mut den) = (Vector3::zeros(), 0.0);
+    for (i, ct) in contacts.iter().enumerate() {
+        let Some(ct) = ct else { continue };
+        position[i] = ct.position;
+        num += ct.position * alpha[i].z;
+        den += alpha[i].z;
+        for v in &ct.vertices[..ct.n_vertices] {
+            c += ct.position + ct.rotation * Vector3::new(v.x, v.y, 0.0);
+            n_points += 1.0;
+        }
+    }
+    c /= n_points;
+    let mut radius = 0.0f64;
+    for ct in contacts.iter().flatten() {
+        for v in &ct.vertices[..ct.n_vertices] {
+            radius = radius.max((ct.position + ct.rotation * Vector3::new(v.x, v.y, 0.0) - c).norm());
+        }
+    }
+    let rep = num / den;
+    let f_d = desired.force;
+    let n_c = desired.moment - c.cross(&f_d);
+    let scale = f_d.norm().max(n_c.norm());
+    let mut delta = zmp_on_plane(desired, rep.z).unwrap_or(rep) - c;
+    if delta.norm() > radius + 1.0 {
+        delta *= (radius + 1.0) / delta.norm();
+    }
+    let split = distribute(desired, alpha, &position);
+    let w = &s.wrench_weight;
+    let (wf, wn) = (Vector3::new(w[0], w[1], w[2]), Vector3::new(w[3], w[4], w[5]));
+    let (mut f, mut n) = (Vector3::zeros(), Vector3::zeros());
+    for i in 0..LIMB_COUNT {
+        if contacts[i].is_some() {
+            f += limbs[i].force / scale;
+            n += (position[i] - c - delta).cross(&(limbs[i].force / scale)) + limbs[i].moment / scale;
+        }
+    }
+    let ef = f - f_d / scale;
+    let en = n - (n_c - delta.cross(&f_d)) / scale;
+    let mut objective = wf.component_mul(&ef).norm_squared() + wn.component_mul(&en).norm_squared();
+    let a = 2.0 * wf.component_mul(&wf).component_mul(&ef);
+    let b = 2.0 * wn.component_mul(&wn).component_mul(&en);
+    let (mut min_gradient, mut complementarity) = (f64::INFINITY, 0.0);
+    let mu = s.friction;
+    let k = 1.0 / (1.0 + mu * mu).sqrt();
+    let edges = [
+        Vector3::new(mu, 0.0, 1.0) * k,
+        Vector3::new(-mu, 0.0, 1.0) * k,
+        Vector3::new(0.0, mu, 1.0) * k,
+        Vector3::new(0.0, -mu, 1.0) * k,
+    ];
+    for (i, ct) in contacts.iter().enumerate() {
+        let Some(ct) = ct else { continue };
+        let (fi, ni) = (limbs[i].force / scale, limbs[i].moment / scale);
+        let (df, dn) = (fi - split[i].force / scale, ni - split[i].moment / scale);
+        objective += s.ratio_weight * df.norm_squared() + s.moment_ratio_weight * dn.norm_squared();
+        let gf = a + b.cross(&(position[i] - c - delta)) + 2.0 * s.ratio_weight * df;
+        let gn = b + 2.0 * s.moment_ratio_weight * dn;
+        complementarity += gf.dot(&fi) + gn.dot(&ni);
+        for v in &ct.vertices[..ct.n_vertices] {
+            let arm = ct.rotation * Vector3::new(v.x, v.y, 0.0);
+            for e in &edges {
+                let e = ct.rotation * e;
+                min_gradient = min_gradient.min(e.dot(&(gf + gn.cross(&arm))));
+            }
+        }
+    }
+    Kkt {
+        objective,
+        min_gradient,
+        complementarity,
+    }
+}
+
+/// The clarabel reference of the comparisons: fresh solver per QP, tolerances 1e-12.
+fn reference(s: DistributionSettings) -> Distributor {
+    Distributor::new(DistributionSettings {
+        solver: QpSolver::Clarabel,
+        clarabel_tolerance: 1e-12,
+        max_iter: 200,
+        ..s
+    })
+    .unwrap()
+}
+
+/// Largest differences between two results: (limb force [N], limb moment [N m], total
+/// force [N], total moment [N m], ZMP [m]).
+fn differences(a: &DistributionResult, b: &DistributionResult) -> [f64; 5] {
+    let mut d = [0.0f64; 5];
+    for i in 0..LIMB_COUNT {
+        d[0] = d[0].max((a.limbs[i].force - b.limbs[i].force).norm());
+        d[1] = d[1].max((a.limbs[i].moment - b.limbs[i].moment).norm());
+    }
+    d[2] = (a.total.force - b.total.force).norm();
+    d[3] = (a.total.moment - b.total.moment).norm();
+    d[4] = (a.zmp - b.zmp).norm();
+    d
+}
+
+/// Accuracy targets of issue 10: limb and total wrenches within 1e-3 N (N m), ZMP within
+/// 1e-6 m of clarabel's solution.
+const TARGETS: [f64; 5] = [1e-3, 1e-3, 1e-3, 1e-3, 1e-6];
+
+/// Compare one active-set solution with the reference; returns the differences.
+#[allow(clippy::too_many_arguments)]
+fn compare(
+    what: &str,
+    d: &Distributor,
+    a: &DistributionResult,
+    c: &Distributor,
+    b: &DistributionResult,
+    contacts: &[Option<&Contact>; LIMB_COUNT],
+    desired: &Wrench,
+    alpha: &[Vector3<f64>; LIMB_COUNT],
+    kkt_worst: &mut [f64; 2],
+) -> [f64; 5] {
+    assert_eq!(a.status, QpStatus::Solved, "{what}");
+    let info = d.last_qp();
+    assert_eq!(
+        (info.solver, info.fallback),
+        (QpSolver::ActiveSet, None),
+        "{what}"
+    );
+    let kkt_res = info.kkt_residual.unwrap();
+    assert!(kkt_res <= KKT_TOL, "{what}: KKT residual {kkt_res}");
+    let diff = differences(a, b);
+    for (k, (x, t)) in diff.iter().zip(TARGETS).enumerate() {
+        assert!(
+            *x <= t,
+            "{what}: difference {k} to clarabel {x:e} > {t:e} ({diff:?})"
+        );
+    }
+    // Objective: the active-set solution is at least as good as clarabel's (up to the
+    // evaluation round-off of ‖C λ − d‖², ≈ 1e-16 ‖d‖ ‖r‖).
+    let (ja, jc) = (info.objective, c.last_qp().objective);
+    assert!(
+        ja <= jc + 1e-12 * (1.0 + jc),
+        "{what}: objective {ja:e} > clarabel's {jc:e}"
+    );
+    // Independent KKT check from the limb wrenches: ∂J/∂λ ≥ 0 and Σ λ ∂J/∂λ = 0, at the
+    // round-off level of the gradient (≈ 1e-16 ‖C‖ ‖d‖ ≈ 1e-10).
+    let k = kkt(d.settings(), contacts, desired, alpha, &a.limbs);
+    assert!(
+        (k.objective - ja).abs() <= 1e-9 * (1.0 + ja),
+        "{what}: objective {k:?} vs {ja:e}"
+    );
+    assert!(k.min_gradient >= -1e-7, "{what}: dual infeasible {k:?}");
+    assert!(k.complementarity.abs() <= 1e-7, "{what}: complementarity {k:?}");
+    kkt_worst[0] = kkt_worst[0].min(k.min_gradient);
+    kkt_worst[1] = kkt_worst[1].max(k.complementarity.abs());
+    diff
+}
+
+/// A random contact polygon (limb frame): sole, finger triangle, square or a regular
+/// 3..8-gon.
+fn random_polygon(rng: &mut Lcg) -> Vec<[f64; 2]> {
+    match (rng.next() * 4.0) as usize {
+        0 => SOLE.to_vec(),
+        1 => HAND.to_vec(),
+        2 => vec![[0.04, 0.04], [-0.04, 0.04], [-0.04, -0.04], [0.04, -0.04]],
+        _ => {
+            let n = 3 + (rng.next() * 6.0) as usize;
+            let r = rng.range(0.03, 0.12);
+            (0..n)
+                .map(|k| {
+                    let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
+                    [r * a.cos(), 0.7 * r * a.sin()]
+                })
+                .collect()
+        }
+    }
+}
+
+#[test]
+fn active_set_equals_clarabel_on_random_contact_configurations() {
+    let settings = DistributionSettings {
+        always_solve: true,
+        ..Default::default()
+    };
+    let mut rng = Lcg(7);
+    let (mut n, mut skipped, mut worst, mut kkt_worst) = (0, 0, [0.0f64; 5], [0.0f64; 2]);
+    let (mut iterations, mut iterations_max) = (0u64, 0u32);
+    for case in 0..500 {
+        // 1-4 limbs: feet near the origin, hands ahead, tilted up to 0.6 rad, yawed.
+        let limbs = 1 + (rng.next() * 4.0) as usize;
+        let mut cs = Vec::new();
+        for i in 0..limbs {
+            let tilt = if i >= 2 {
+                rng.range(0.0, 0.6)
+            } else {
+                rng.range(0.0, 0.15)
+            };
+            let r = (Rotation3::from_axis_angle(&Vector3::z_axis(), rng.range(-0.5, 0.5))
+                * Rotation3::from_axis_angle(&Vector3::y_axis(), -tilt)
+                * Rotation3::from_axis_angle(&Vector3::x_axis(), rng.range(-0.1, 0.1)))
+            .into_inner();
+            let side = if i % 2 == 0 { 1.0 } else { -1.0 };
+            let p = if i < 2 {
+                Vector3::new(
+                    rng.range(-0.2, 0.3),
+                    side * 0.1 + rng.range(-0.05, 0.05),
+                    rng.range(-0.02, 0.05),
+                )
+            } else {
+                Vector3::new(rng.range(0.3, 0.6), side * 0.25, rng.range(0.0, 0.8))
+            };
+            cs.push(contact(p, r, &random_polygon(&mut rng)));
+        }
+        let set: [Option<&Contact>; LIMB_COUNT] = std::array::from_fn(|i| cs.get(i));
+        let mut alpha = [Vector3::zeros(); LIMB_COUNT];
+        let mut sum = 0.0;
+        for a in alpha.iter_mut().take(limbs) {
+            *a = ratio(rng.range(0.05, 1.0));
+            sum += a.x;
+        }
+        for a in &mut alpha {
+            *a /= sum;
+        }
+        let mut d = Distributor::new(settings).unwrap();
+        let mut c = reference(settings);
+        // 6 consecutive cycles (warm starts) with a drifting CoM acceleration.
+        let com0 = Vector3::new(rng.range(-0.1, 0.5), rng.range(-0.15, 0.15), rng.range(0.5, 0.9));
+        let acc0 = Vector3::new(rng.range(-6.0, 6.0), rng.range(-4.0, 4.0), rng.range(-3.0, 3.0));
+        for k in 0..6 {
+            let com = com0 + Vector3::new(0.003 * k as f64, 0.0, 0.0);
+            let acc = acc0 + Vector3::new(0.05 * k as f64, -0.03 * k as f64, 0.0);
+            let w = centroidal_wrench(MASS, G, &com, &acc);
+            let a = d.solve(&set, &w, &alpha);
+            let b = c.solve(&set, &w, &alpha);
+            if b.status != QpStatus::Solved {
+                // The reference did not reach 1e-12 (≈ 1 in 10 000 of these problems).
+                skipped += 1;
+                continue;
+            }
+            n += 1;
+            iterations += d.last_iterations() as u64;
+            iterations_max = iterations_max.max(d.last_iterations());
+            let what = format!("case {case} cycle {k} ({limbs} limbs)");
+            let diff = compare(&what, &d, &a, &c, &b, &set, &w, &alpha, &mut kkt_worst);
+            for (x, y) in worst.iter_mut().zip(diff) {
+                *x = x.max(y);
+            }
+        }
+        assert_eq!(d.fallbacks(), 0, "case {case}");
+    }
+    println!(
+        "random: {n} QPs compared ({skipped} without a clarabel reference); largest differences \
+         to clarabel: limb force {:.1e} N, limb moment {:.1e} N m, total force {:.1e} N, total \
+         moment {:.1e} N m, ZMP {:.1e} m; KKT: min ∂J/∂λ {:.1e}, max |Σ λ ∂J/∂λ| {:.1e}; \
+         least-squares solves: mean {:.2}, max {iterations_max}",
+        worst[0],
+        worst[1],
+        worst[2],
+        worst[3],
+        worst[4],
+        kkt_worst[0],
+        kkt_worst[1],
+        iterations as f64 / n as f64
+    );
+    assert!(n >= 2900 && skipped <= 3, "{n} compared, {skipped} skipped");
+}
+
+/// One cycle's QP input as the generator posed it, with the generator's output.
+struct CycleQp {
+    contacts: [Option<Contact>; LIMB_COUNT],
+    desired: Wrench,
+    alpha: [Vector3<f64>; LIMB_COUNT],
+    out: Output,
+}
+
+/// Run the generator to the end of the plan (+1 s) and record every cycle's distribution
+/// input: the phase's contacts, the centroidal wrench of the output's CoM and acceleration
+/// (eq. 3) and the ratios, exactly as `Generator::step` passes them to its distributor.
+fn record_run(mut g: Generator, mut input: impl FnMut(&Generator) -> StepInput) -> Vec<CycleQp> {
+    let (m, gravity) = (g.params().mass, g.params().gravity);
+    let mut v = Vec::new();
+    while g.time() < g.plan_origin() + g.timeline().plan_end() + 1.0 {
+        let i = input(&g);
+        let o = *g.step(&i).unwrap();
+        v.push(CycleQp {
+            contacts: g.plan().phases[o.phase].contacts.clone(),
+            desired: centroidal_wrench(m, gravity, &o.com, &o.com_acc),
+            alpha: std::array::from_fn(|i| o.limbs[i].ratio),
+            out: o,
+        });
+    }
+    v
+}
+
+#[test]
+fn scenario_qps_equal_clarabel_without_fallback() {
+    let plan = Plan::default_plan();
+    let biped = Plan::from_toml_str(&common::biped_toml(0.8, 0.2, 6, 0.2)).unwrap();
+    let debounce = Params {
+        contact_debounce: 1,
+        ..Params::default()
+    };
+    let gen = |p: &Params, plan: &Plan| Generator::new(p.clone(), plan.clone()).unwrap();
+    let runs = [
+        (
+            "default plan, every landing 0.1 s late",
+            record_run(gen(&Params::default(), &plan), |g| {
+                common::scripted_input(g, |_, j, t| t >= g.plan().phases[j].duration + 0.1 - 1e-9)
+            }),
+        ),
+        (
+            "default plan, no contact forces (every landing missed)",
+            record_run(gen(&Params::default(), &plan), |_| StepInput {
+                contact_sensing: true,
+                ..StepInput::default()
+            }),
+        ),
+        (
+            "biped, early contacts (Fig. 8 b)",
+            record_run(gen(&debounce, &biped), |g| {
+                common::scripted_input(g, |_, j, t| j % 2 == 0 || t >= 0.6 - 1e-9)
+            }),
+        ),
+        (
+            "biped, late contacts (Fig. 8 c)",
+            record_run(gen(&debounce, &biped), |g| {
+                common::scripted_input(g, |_, j, t| j % 2 == 0 || t >= 1.0 - 1e-9)
+            }),
+        ),
+    ];
+    let mut total = 0;
+    for (name, run) in &runs {
+        let settings = DistributionSettings {
+            friction: Params::default().friction,
+            ..Default::default()
+        };
+        // Replaying every cycle (cheap ones too) gives the distributor the generator's
+        // history: the results are the generator's outputs bit for bit, so these QPs are the
+        // generator's own.
+        let mut d = Distributor::new(settings).unwrap();
+        let mut c = reference(settings);
+        let (mut qps, mut worst, mut kkt_worst, mut max_iter) = (0, [0.0f64; 5], [0.0f64; 2], 0);
+        for (k, q) in run.iter().enumerate() {
+            let set: [Option<&Contact>; LIMB_COUNT] = std::array::from_fn(|i| q.contacts[i].as_ref());
+            let a = d.solve(&set, &q.desired, &q.alpha);
+            assert_eq!(a.status, q.out.qp_status, "{name} cycle {k}");
+            assert_eq!(a.zmp, q.out.feasible_zmp, "{name} cycle {k}");
+            for i in 0..LIMB_COUNT {
+                assert_eq!(a.limbs[i], q.out.limbs[i].wrench, "{name} cycle {k}");
+            }
+            if a.status == QpStatus::NotNeeded {
+                continue;
+            }
+            qps += 1;
+            max_iter = max_iter.max(d.last_iterations());
+            let b = c.solve(&set, &q.desired, &q.alpha);
+            assert_eq!(b.status, QpStatus::Solved, "{name} cycle {k}: reference");
+            let what = format!("{name} cycle {k}");
+            let diff = compare(&what, &d, &a, &c, &b, &set, &q.desired, &q.alpha, &mut kkt_worst);
+            for (x, y) in worst.iter_mut().zip(diff) {
+                *x = x.max(y);
+            }
+        }
+        println!(
+            "{name}: {qps} QPs in {} cycles, {} fallbacks, ≤ {max_iter} least-squares solves; \
+             largest differences to clarabel: limb force {:.1e} N, limb moment {:.1e} N m, ZMP \
+             {:.1e} m; KKT: min ∂J/∂λ {:.1e}, max |Σ λ ∂J/∂λ| {:.1e}",
+            run.len(),
+            d.fallbacks(),
+            worst[0],
+            worst[1],
+            worst[4],
+            kkt_worst[0],
+            kkt_worst[1]
+        );
+        assert_eq!((d.fallbacks(), d.rebuilds(), d.failures()), (0, 0, 0), "{name}");
+        assert!(qps > 200, "{name}: only {qps} QPs");
+        total += qps;
+    }
+    assert!(total > 2500, "{total} scenario QPs");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Deterministic state (issue 10): everything that influences later results is in the state.
+
+/// Bits of everything a cycle reports (results, diagnostics, vertex forces).
+fn bits(d: &Distributor, r: &DistributionResult) -> Vec<u64> {
+    let mut v = vec![qp_status_code(&r.status) as u64, r.feasible_input as u64];
+    let mut vec3 = |x: &Vector3<f64>| v.extend(x.iter().map(|c| c.to_bits()));
+    for w in &r.limbs {
+        vec3(&w.force);
+        vec3(&w.moment);
+    }
+    vec3(&r.total.force);
+    vec3(&r.total.moment);
+    vec3(&r.zmp);
+    for i in 0..LIMB_COUNT {
+        for f in d.vertex_forces(i) {
+            vec3(f);
+        }
+    }
+    let q = d.last_qp();
+    v.extend([
+        q.iterations as u64,
+        q.passive as u64,
+        q.objective.to_bits(),
+        q.kkt_residual.map_or(0, f64::to_bits),
+        q.fallback.is_some() as u64,
+    ]);
+    v.extend([
+        d.qp_solves(),
+        d.fallbacks(),
+        d.failures(),
+        d.rebuilds(),
+        d.geometry_updates(),
+    ]);
+    v
+}
+
+/// A walk-like sequence of QPs over changing shapes: double support with the ZMP circling
+/// beyond the feet, single supports, four limbs.
+fn sequence(k: usize) -> (Vec<Contact>, Wrench, [Vector3<f64>; LIMB_COUNT]) {
+    let q = quadruped();
+    let t = k as f64 * 0.005;
+    let zmp = Vector3::new(0.2 * (7.0 * t).cos(), 0.25 * (5.0 * t).sin(), 0.0);
+    let f = Vector3::new(30.0 * (3.0 * t).sin(), 10.0, MASS * G);
+    let w = Wrench {
+        force: f,
+        moment: zmp.cross(&f) + Vector3::new(0.0, 0.0, 3.0 * (11.0 * t).sin()),
+    };
+    match (k / 40) % 4 {
+        0 => (
+            vec![q[0].clone(), q[1].clone()],
+            w,
+            [ratio(0.7), ratio(0.3), ratio(0.0), ratio(0.0)],
+        ),
+        1 => (
+            vec![q[0].clone()],
+            w,
+            [ratio(1.0), ratio(0.0), ratio(0.0), ratio(0.0)],
+        ),
+        2 => (q.to_vec(), w, [ratio(0.3), ratio(0.3), ratio(0.2), ratio(0.2)]),
+        _ => {
+            let mut c = vec![q[0].clone(), q[1].clone()];
+            c[1].position.x += 0.2;
+            (c, w, [ratio(0.4), ratio(0.6), ratio(0.0), ratio(0.0)])
+        }
+    }
+}
+
+fn step_seq(d: &mut Distributor, k: usize) -> Vec<u64> {
+    let (cs, w, alpha) = sequence(k);
+    let set: [Option<&Contact>; LIMB_COUNT] = std::array::from_fn(|i| cs.get(i));
+    let r = d.solve(&set, &w, &alpha);
+    assert!(r.status.is_feasible(), "cycle {k}: {}", r.status);
+    bits(d, &r)
+}
+
+#[test]
+fn clone_and_postcard_restore_mid_sequence_continue_bit_identically() {
+    // Default settings, and a low iteration cap so that some cycles fall back to clarabel
+    // (the fallback must not depend on history either).
+    for cap in [ACTIVE_SET_MAX_ITER_DEFAULT, 4] {
+        let settings = DistributionSettings {
+            active_set_max_iter: cap,
+            ..Default::default()
+        };
+        let mut d = Distributor::new(settings).unwrap();
+        for k in 0..150 {
+            step_seq(&mut d, k);
+        }
+        let bytes = postcard::to_allocvec(&d).unwrap();
+        assert_eq!(
+            bytes,
+            postcard::to_allocvec(&d.clone()).unwrap(),
+            "clone serializes alike"
+        );
+        let mut restored: Distributor = postcard::from_bytes(&bytes).unwrap();
+        let mut cloned = d.clone();
+        // A distributor without the history (same settings) shows that the state matters.
+        let mut fresh = Distributor::new(settings).unwrap();
+        let mut differs = 0;
+        for k in 150..320 {
+            let a = step_seq(&mut d, k);
+            assert_eq!(
+                step_seq(&mut cloned, k),
+                a,
+                "cap {cap}: clone differs at cycle {k}"
+            );
+            assert_eq!(
+                step_seq(&mut restored, k),
+                a,
+                "cap {cap}: restored differs at cycle {k}"
+            );
+            let f = step_seq(&mut fresh, k);
+            differs += (f[..f.len() - 5] != a[..a.len() - 5]) as usize;
+        }
+        assert_eq!(
+            postcard::to_allocvec(&restored).unwrap(),
+            postcard::to_allocvec(&d).unwrap(),
+            "cap {cap}: states after the continuation"
+        );
+        println!(
+            "cap {cap}: {} fallbacks in 320 cycles; a distributor without the history differs in \
+             {differs} of 170 cycles",
+            d.fallbacks()
+        );
+        assert!(differs > 0, "cap {cap}: the warm start made no difference");
+        if cap == 4 {
+            assert!(d.fallbacks() > 10, "cap {cap}: {} fallbacks", d.fallbacks());
+        } else {
+            assert_eq!(d.fallbacks(), 0);
+        }
+        // Two identical runs serialize byte-identical states.
+        let mut again = Distributor::new(settings).unwrap();
+        for k in 0..320 {
+            step_seq(&mut again, k);
+        }
+        assert_eq!(
+            postcard::to_allocvec(&again).unwrap(),
+            postcard::to_allocvec(&d).unwrap()
+        );
+    }
+}
+
+#[test]
+fn a_fallback_answer_depends_on_the_problem_only() {
+    // Every QP falls back (one least-squares solve allowed): clarabel, fresh each time.
+    let settings = DistributionSettings {
+        active_set_max_iter: 1,
+        ..Default::default()
+    };
+    let mut d = Distributor::new(settings).unwrap();
+    let mut results = Vec::new();
+    for k in 0..40 {
+        let before = d.fallbacks();
+        let r = step_seq(&mut d, 100 + k);
+        if d.fallbacks() > before {
+            assert_eq!(d.last_qp().fallback, Some(ActiveSetFailure::IterationLimit));
+            results.push((k, r));
+        }
+    }
+    // Some warm starts are optimal right away (one least-squares solve): no fallback then.
+    assert!(results.len() >= 30, "{} fallbacks", results.len());
+    for (k, want) in &results {
+        let mut fresh = Distributor::new(settings).unwrap();
+        let got = step_seq(&mut fresh, 100 + k);
+        assert_eq!(fresh.fallbacks(), 1);
+        // Counters aside (the last 5 entries), the same bits as after the history.
+        assert_eq!(got[..got.len() - 5], want[..want.len() - 5], "cycle {k}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The tie-break (issue 10): the split of the moments between limbs is decided on purpose.
+
+#[test]
+fn limbs_keep_the_moment_split_of_the_ratios_when_the_zmp_is_beyond_the_toes() {
+    // Feet side by side, 50 % / 50 %: the α-split puts each foot's CoP 0.2 m ahead (beyond
+    // the toe at 0.12 m) and 0.03 m to the left of its centre. The realisable optimum keeps
+    // the shares and the lateral offsets of the α-split and clamps both CoPs to the toe line:
+    // the moment of each foot deviates least from its α-split moment. (With the ε‖λ‖²
+    // tie-break alone the lateral offsets of the two feet were decided by round-off: any
+    // pair with the same sum.)
+    let (l, rr) = (sole(0.0, 0.1), sole(0.0, -0.1));
+    let contacts = [Some(&l), Some(&rr), None, None];
+    let alpha = [ratio(0.5), ratio(0.5), ratio(0.0), ratio(0.0)];
+    let desired = vertical_wrench(Vector3::new(0.2, 0.03, 0.0));
+    for solver in [QpSolver::ActiveSet, QpSolver::Clarabel] {
+        let mut d = reference(DistributionSettings::default());
+        d.set_settings(DistributionSettings {
+            solver,
+            ..*d.settings()
+        })
+        .unwrap();
+        let r = d.solve(&contacts, &desired, &alpha);
+        assert_eq!(r.status, QpStatus::Solved);
+        for (i, c) in [l.position, rr.position].iter().enumerate() {
+            let f = r.limbs[i].force;
+            let cop = Vector3::new(-r.limbs[i].moment.y / f.z, r.limbs[i].moment.x / f.z, 0.0);
+            assert!(
+                (f.z - desired.force.z / 2.0).abs() <= 1e-3,
+                "{solver:?} foot {i}: {f:?}"
+            );
+            assert_close(&cop, &Vector3::new(0.12, 0.03, 0.0), 1e-6, "CoP offset");
+            assert!(r.limbs[i].moment.z.abs() <= 1e-6, "{solver:?} foot {i}: yaw");
+            let _ = c;
+        }
+        assert_close(&r.zmp, &Vector3::new(0.12, 0.03, 0.0), 1e-6, "feasible ZMP");
+    }
 }

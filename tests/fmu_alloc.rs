@@ -1,5 +1,6 @@
 //! `fmi2DoStep` (and the per-step `fmi2SetReal`/`fmi2GetReal`) do not heap-allocate after
-//! initialization beyond what the core's `Generator::step` itself does. The exported functions are called through the rlib so that a counting
+//! initialization, QP cycles included, and add nothing to what the core's `Generator::step`
+//! does. The exported functions are called through the rlib so that a counting
 //! global allocator sees every allocation of the FMU glue and the core.
 
 use fmi_sys::fmi2::*;
@@ -135,12 +136,16 @@ fn allocations(steps: usize, sensing: bool) -> (usize, usize, usize) {
 #[test]
 fn fmi_layer_adds_no_allocations_to_the_core() {
     // With contact sensing and no measured force every landing is missed and the QP runs
-    // often: the allocations inside clarabel's solve must be the core's, not the FMI layer's.
+    // often: neither the core (active-set QP, fixed capacity) nor the FMI layer allocates.
     let (fmu, core, qp_cycles) = allocations(1500, true);
-    assert!(qp_cycles > 0, "this run is meant to exercise the QP");
+    assert!(
+        qp_cycles > 100,
+        "this run is meant to exercise the QP: {qp_cycles} QP cycles"
+    );
     assert_eq!(
-        fmu, core,
-        "fmi2SetReal/fmi2DoStep/fmi2GetReal allocate beyond the core's Generator::step"
+        (fmu, core),
+        (0, 0),
+        "heap allocations in {qp_cycles} QP cycles (FMU, core)"
     );
 }
 

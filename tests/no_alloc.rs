@@ -1,6 +1,7 @@
-//! The 5 ms control cycle never touches the heap after construction outside the feasible-ZMP
-//! QP (counting allocator). What clarabel allocates inside a QP solve is measured and bounded
-//! in tests/distribution.rs.
+//! The 5 ms control cycle never touches the heap after construction, QP cycles included
+//! (counting allocator): the feasible-ZMP QP runs the active-set method in fixed-capacity
+//! storage. Only a clarabel fallback would allocate, and the scenario runs of
+//! tests/distribution.rs (the same plan and contact signals) show none happens.
 
 use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::params::Params;
@@ -77,14 +78,27 @@ fn run(sensing: bool) -> (usize, usize, usize, usize) {
 }
 
 #[test]
-fn step_does_not_allocate_outside_the_qp() {
+fn step_does_not_allocate_qp_cycles_included() {
     for sensing in [false, true] {
         let (plain, qp, a_plain, a_qp) = run(sensing);
-        eprintln!("sensing={sensing}: {plain} cycles without QP ({a_plain} allocations), {qp} QP cycles ({a_qp} allocations, {:.0} per QP)", a_qp as f64 / qp.max(1) as f64);
+        eprintln!(
+            "sensing={sensing}: {plain} cycles without QP ({a_plain} allocations), {qp} QP cycles ({a_qp} allocations)"
+        );
         assert!(plain > 4000, "plan too short to be a meaningful check: {plain}");
         assert_eq!(
             a_plain, 0,
             "{a_plain} heap allocations in {plain} cycles without QP (sensing={sensing})"
         );
+        assert_eq!(
+            a_qp, 0,
+            "{a_qp} heap allocations in {qp} QP cycles (sensing={sensing})"
+        );
+        if sensing {
+            // Every landing missed: the QP runs in every contact shape of the plan.
+            assert!(
+                qp > 1000,
+                "the sensing run is meant to exercise the QP: {qp} QP cycles"
+            );
+        }
     }
 }

@@ -178,6 +178,9 @@ pub struct Distributor {
     last_qp: QpInfo,
     rebuilds: u64,
     geometry_updates: u64,
+    /// Hash of the contact geometry of the last QP (state: a clone, whose scratch starts
+    /// empty, counts a geometry update only when the contacts really changed).
+    geometry_hash: u64,
     qp_solves: u64,
     failures: u64,
     fallbacks: u64,
@@ -234,9 +237,32 @@ struct Snapshot {
     last_qp: QpInfo,
     rebuilds: u64,
     geometry_updates: u64,
+    geometry_hash: u64,
     qp_solves: u64,
     failures: u64,
     fallbacks: u64,
+}
+
+/// FNV-1a over the words of the used contact fields (position, rotation, vertices).
+fn geometry_hash(contacts: &ContactSet) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut word = |w: u64| h = (h ^ w).wrapping_mul(0x0000_0100_0000_01b3);
+    for c in contacts {
+        let Some(c) = c else {
+            word(u64::MAX);
+            continue;
+        };
+        word(c.n_vertices as u64);
+        c.position
+            .iter()
+            .chain(c.rotation.iter())
+            .for_each(|v| word(v.to_bits()));
+        for v in &c.vertices[..c.n_vertices.min(MAX_VERTICES)] {
+            word(v.x.to_bits());
+            word(v.y.to_bits());
+        }
+    }
+    h
 }
 
 impl Distributor {
@@ -254,6 +280,7 @@ impl Distributor {
             last_qp: QpInfo::default(),
             rebuilds: 0,
             geometry_updates: 0,
+            geometry_hash: 0,
             qp_solves: 0,
             failures: 0,
             fallbacks: 0,
@@ -271,6 +298,7 @@ impl Distributor {
             last_qp: self.last_qp,
             rebuilds: self.rebuilds,
             geometry_updates: self.geometry_updates,
+            geometry_hash: self.geometry_hash,
             qp_solves: self.qp_solves,
             failures: self.failures,
             fallbacks: self.fallbacks,
@@ -300,6 +328,7 @@ impl Distributor {
             last_qp: s.last_qp,
             rebuilds: s.rebuilds,
             geometry_updates: s.geometry_updates,
+            geometry_hash: s.geometry_hash,
             qp_solves: s.qp_solves,
             failures: s.failures,
             fallbacks: s.fallbacks,
@@ -539,7 +568,11 @@ impl Distributor {
         };
         if !loaded {
             self.scratch.problem.load_geometry(contacts, &self.edges_local);
-            self.geometry_updates += 1;
+            let h = geometry_hash(contacts) ^ self.settings.friction.to_bits();
+            if h != self.geometry_hash || self.geometry_updates == 0 {
+                self.geometry_updates += 1;
+                self.geometry_hash = h;
+            }
         }
         let settings = self.settings;
         self.scratch
