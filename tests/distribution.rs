@@ -7,7 +7,7 @@ mod common;
 use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::distribution::{
     zmp_on_plane, ActiveSetFailure, DistributionError, DistributionResult, DistributionSettings, Distributor,
-    InputField, QpSolver, QpStatus, ACTIVE_SET_MAX_ITER_DEFAULT, KKT_TOL,
+    InputField, QpSolver, QpStatus, ACTIVE_SET_MAX_ITER_DEFAULT,
 };
 use multicontact_com::generator::limb::LIMB_COUNT;
 use multicontact_com::generator::params::Params;
@@ -1017,10 +1017,13 @@ fn no_cycle_allocates_including_the_first_qp_of_every_contact_shape() {
     .unwrap();
     let c0 = allocated();
     assert_eq!(f.solve(&contacts, &outside(50), &alpha).status, QpStatus::Solved);
-    assert!(
-        allocated().0 > c0.0,
-        "the clarabel fallback is expected to allocate"
+    let c1 = allocated();
+    println!(
+        "clarabel fallback (4 limbs, 56 λ): {} allocations / {} bytes",
+        c1.0 - c0.0,
+        c1.1 - c0.1
     );
+    assert!(c1.0 > c0.0, "the clarabel fallback is expected to allocate");
     assert_eq!((f.fallbacks(), f.rebuilds()), (1, 1));
 }
 
@@ -1514,7 +1517,10 @@ fn compare(
         "{what}"
     );
     let kkt_res = info.kkt_residual.unwrap();
-    assert!(kkt_res <= KKT_TOL, "{what}: KKT residual {kkt_res}");
+    assert!(
+        kkt_res <= 1.0,
+        "{what}: KKT residual {kkt_res} of the acceptance bound"
+    );
     let diff = differences(a, b);
     for (k, (x, t)) in diff.iter().zip(TARGETS).enumerate() {
         assert!(

@@ -14,17 +14,22 @@
 //! equations: the conditioning stays that of C (≈ 1e3 / √ρ), not its square.
 //!
 //! Rank: the 6 total-wrench rows of C are linear combinations of the 6 limb rows of every
-//! limb in contact (eq. 9), so C has rank 6 L (L limbs in contact), not 6 + 6 L. This is
-//! handled in column space: a column whose component outside span(C_P) is below
-//! [`RANK_TOL`] × its norm is never added (in exact arithmetic such a column has a zero dual
-//! and is never chosen; if round-off chooses it the working set is reported singular and the
-//! caller falls back to clarabel). At most 6 L columns are passive.
+//! limb in contact (eq. 9), so C has rank 6 L (L limbs in contact), not 6 + 6 L; columns are
+//! dependent too (the same edge at the four corners of a rectangle: c_3 = c_0 − c_1 + c_2).
+//! This is handled in column space: a column whose component outside span(C_P) is below
+//! [`RANK_TOL`] × its norm is never added. In exact arithmetic such a column has a zero dual
+//! and is never chosen; if round-off gives it a dual within the acceptance bound it is
+//! blocked, a larger dual means the factorisation is off: a singular working set, and the
+//! caller falls back to clarabel. So at most 6 L columns are passive and R stays regular.
 //!
 //! Iteration (Lawson & Hanson 1974, ch. 23): with x feasible and the dual w = Cᵀ (d − C x),
-//! the column with the largest scaled dual w_j / ‖c_j‖ > [`DUAL_TOL`] enters; if the new
-//! least-squares solution z has non-positive entries, x moves towards z until the first one
-//! reaches 0 and that column leaves (repeat). No column with w_j ≤ tolerance enters, so a
-//! degenerate (zero-dual) column cannot cycle in and out.
+//! the column with the largest scaled dual w_j / ‖c_j‖ enters if w_j exceeds the entering
+//! tolerance ‖c_j‖ (1e-12 ‖r‖ + 1e-15 ‖d‖); if the new least-squares solution z has
+//! non-positive entries, x moves towards z until the first one reaches 0 and that column
+//! leaves (repeat). A column whose dual is at the round-off level does not enter, so a
+//! degenerate (zero-dual) column cannot cycle in and out. (The tolerance relative to ‖r‖
+//! matters: relative to ‖d‖ alone, nearly feasible problems, ‖r‖ ≪ ‖d‖, stopped early by
+//! up to 0.1 N in the limb forces.)
 //!
 //! Anti-cycling: a column whose own z entry is not positive right after it entered (which
 //! only round-off can cause) is taken out again and blocked until the next successful step;
@@ -38,7 +43,8 @@
 //! unavoidable: the moment rows of C move with the desired ZMP.
 //!
 //! Acceptance: a solution is returned only if its KKT residual, recomputed from scratch
-//! (residual, dual), is at most [`KKT_TOL`] (relative, see [`Report::kkt`]).
+//! (residual, dual), is within [`KKT_TOL_R`], [`KKT_TOL_D`] (100 × the entering tolerance,
+//! see [`Report::kkt`]).
 //!
 //! Allocation: none; all storage is fixed-capacity and part of the struct.
 
@@ -53,19 +59,19 @@ const MAX_HOUSE: usize = 4 * MAX_ROWS;
 const MAX_GIVENS: usize = 16 * MAX_ROWS;
 const MAX_LOG: usize = MAX_HOUSE + MAX_GIVENS;
 
-/// A column enters only if its dual exceeds ‖c_j‖ (`DUAL_TOL_R` ‖r‖ + `DUAL_TOL_D` ‖d‖):
-/// the residual r = d − C x is orthogonal to c_j within an angle `DUAL_TOL_R`, or w_j is at
-/// the round-off level of r (≈ u ‖d‖ per entry).
-pub(super) const DUAL_TOL_R: f64 = 1e-12;
-pub(super) const DUAL_TOL_D: f64 = 1e-15;
-/// Accepted solutions have a relative KKT residual (see [`Report::kkt`]) of at most
-/// `KKT_TOL`.
-pub const KKT_TOL: f64 = 100.0;
+/// A column enters only if its dual w_j exceeds ‖c_j‖ (`DUAL_TOL_R` ‖r‖ + `DUAL_TOL_D` ‖d‖):
+/// the residual r = d − C x is orthogonal to c_j within an angle of 1e-12, or w_j is at the
+/// round-off level of r (≈ 1e-16 ‖d‖ per entry, times ‖c_j‖ and a few).
+const DUAL_TOL_R: f64 = 1e-12;
+const DUAL_TOL_D: f64 = 1e-15;
+/// Acceptance bound, 100 × the entering tolerance: every accepted solution has
+/// |w_j| ≤ ‖c_j‖ (`KKT_TOL_R` ‖r‖ + `KKT_TOL_D` ‖d‖) for λ_j > 0 and w_j ≤ the same for
+/// λ_j = 0 (w = Cᵀ r = −½ ∂‖C λ − d‖²/∂λ, normalised units; λ ≥ 0 holds exactly).
+pub const KKT_TOL_R: f64 = 1e-10;
+/// See [`KKT_TOL_R`].
+pub const KKT_TOL_D: f64 = 1e-13;
 /// A column whose part outside span(C_P) is at most `RANK_TOL` ‖c_j‖ is dependent.
 pub(super) const RANK_TOL: f64 = 1e-10;
-/// A dependent column whose dual is at most `NOISE_DUAL` × its entering tolerance is taken
-/// as a round-off case (blocked), a larger dual as a singular working set.
-const NOISE_DUAL: f64 = 1e3;
 /// Least-squares solves after which the entering column is chosen by Bland's rule.
 const BLAND_AFTER: u32 = 60;
 
@@ -74,9 +80,9 @@ const BLAND_AFTER: u32 = 60;
 pub(super) struct Report {
     /// Least-squares solves (each a back substitution on the updated factorisation).
     pub(super) iterations: u32,
-    /// Relative KKT residual max_j v_j / (‖c_j‖ (DUAL_TOL_R ‖r‖ + DUAL_TOL_D ‖d‖)) with
-    /// v_j = |w_j| for λ_j > 0 and max(w_j, 0) for λ_j = 0, w = Cᵀ r, r = d − C λ (λ ≥ 0
-    /// holds exactly): 1 is the termination tolerance of the iteration.
+    /// KKT residual relative to the acceptance bound: max_j v_j / (‖c_j‖ (KKT_TOL_R ‖r‖ +
+    /// KKT_TOL_D ‖d‖)) with v_j = |w_j| for λ_j > 0 and max(w_j, 0) for λ_j = 0, w = Cᵀ r,
+    /// r = d − C λ; at most 1 (0.01 is the iteration's own entering tolerance).
     pub(super) kkt: f64,
     /// ‖C λ − d‖² (normalised objective without ε).
     pub(super) objective: f64,
@@ -304,13 +310,12 @@ impl ActiveSet {
     }
 
     /// Residual r = d − C x and dual w = Cᵀ r of the current iterate.
-    /// Returns the dual tolerance scale DUAL_TOL_R ‖r‖ + DUAL_TOL_D ‖d‖.
+    /// Returns ‖r‖.
     fn dual(&mut self, p: &Problem) -> f64 {
         let y = p.limb_wrenches(&self.x, &self.passive[..self.k]);
         p.residual(&y, &mut self.r);
         p.dual(&self.r, &mut self.w);
-        let rn = self.r[..p.m].iter().map(|v| v * v).sum::<f64>().sqrt();
-        DUAL_TOL_R * rn + DUAL_TOL_D * p.d_norm
+        self.r[..p.m].iter().map(|v| v * v).sum::<f64>().sqrt()
     }
 
     /// Solve the problem `p` starting from the passive set `warm` (column indices, in order;
@@ -364,7 +369,9 @@ impl ActiveSet {
         }
         // Lawson–Hanson.
         loop {
-            let tol = self.dual(p);
+            let rn = self.dual(p);
+            let tol = DUAL_TOL_R * rn + DUAL_TOL_D * p.d_norm;
+            let accept = KKT_TOL_R * rn + KKT_TOL_D * p.d_norm;
             let bland = iterations >= BLAND_AFTER;
             let mut best: Option<(usize, f64)> = None;
             for j in 0..n {
@@ -388,8 +395,9 @@ impl ActiveSet {
             if !self.append(p, t)? {
                 // c_t is in span(C_P) (e.g. the same edge at the 4th corner of a rectangle:
                 // c_3 = c_0 − c_1 + c_2): its dual is 0 in exact arithmetic, so a dual at the
-                // round-off level is ignored. A larger one means the factorisation is off.
-                if self.k < self.m && self.w[t] <= NOISE_DUAL * tol * p.column_norm(t) {
+                // round-off level (within the acceptance bound) is ignored. A larger one means
+                // the factorisation is off.
+                if self.k < self.m && self.w[t] <= accept * p.column_norm(t) {
                     self.blocked[t] = true;
                     continue;
                 }
@@ -446,7 +454,8 @@ impl ActiveSet {
             }
         }
         // Acceptance: KKT residual recomputed from the final iterate.
-        let tol = self.dual(p).max(f64::MIN_POSITIVE);
+        let rn = self.dual(p);
+        let accept = (KKT_TOL_R * rn + KKT_TOL_D * p.d_norm).max(f64::MIN_POSITIVE);
         let mut kkt = 0.0f64;
         for j in 0..n {
             let wj = self.w[j];
@@ -454,9 +463,9 @@ impl ActiveSet {
             if !v.is_finite() || !self.x[j].is_finite() {
                 return Err(ActiveSetFailure::NonFinite);
             }
-            kkt = kkt.max(v / (p.column_norm(j) * tol));
+            kkt = kkt.max(v / (p.column_norm(j) * accept));
         }
-        if !(kkt <= KKT_TOL) {
+        if !(kkt <= 1.0) {
             return Err(ActiveSetFailure::KktResidual);
         }
         let objective = self.r[..p.m].iter().map(|v| v * v).sum();

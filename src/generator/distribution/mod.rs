@@ -12,8 +12,8 @@
 //! [`PYRAMID_EDGES`] = 4 edges of a friction pyramid (eq. 6),
 //! f_ij = Σ_k λ_ijk e_ijk, λ_ijk ≥ 0, with e_ijk = R_i ê_k and ê_k the normalised
 //! (±μ, 0, 1), (0, ±μ, 1) in the limb frame (z = surface normal). This pyramid is the one
-//! inscribed in the Coulomb cone: |f_t1| + |f_t2| ≤ μ f_n. The total wrench about the world
-//! origin is A λ with the columns of eq. 7 summed as in eq. 5: [e_ijk; p_ij × e_ijk].
+//! inscribed in the Coulomb cone: |f_t1| + |f_t2| ≤ μ f_n. The limb wrench (moment about p_i)
+//! is Σ_j [f_ij; R_i v_j × f_ij] (eq. 8) and the total wrench their sum as in eq. 9.
 //!
 //! # Cheap check (no QP)
 //!
@@ -22,39 +22,87 @@
 //! and the yaw moment not exceeding what the remaining friction can surely produce (see
 //! [`Distributor::solve`]). If every limb passes, the α-split *is* realisable by eq. 6-7 and is
 //! returned unchanged ([`QpStatus::NotNeeded`]). The check is sufficient, not necessary: a
-//! rejected but realisable split only costs a QP, whose optimum then reproduces the desired
-//! wrench up to the weight trade-offs (≈ 1e-10 relative in force, ≈ 1e-5 m in ZMP in the
-//! tests).
+//! rejected but realisable split only costs a QP, whose optimum then is that same split (see
+//! below).
 //!
 //! # QP
 //!
 //! With a scale s > 0 (the larger of the desired force magnitude and the desired moment
-//! magnitude about the vertex centroid, usually the force; the problem is positively
-//! homogeneous, so the normalised problem is solved and λ is multiplied back by s), clarabel
-//! solves
+//! magnitude about the vertex centroid c; the problem is positively homogeneous, so the
+//! normalised problem is solved and λ is multiplied back by s), the QP is
 //!
-//! minimise ‖W M (A λ − w_d)‖² + ρ Σ_i ‖f_i(λ) − α_i ∘ f_d‖² + ε ‖λ‖²   subject to λ ≥ 0,
+//! minimise J(λ) = ‖W M (A λ − w_d)‖² + ρ Σ_i ‖f_i(λ) − α_i ∘ f_d‖² + ρ_n Σ_i ‖n_i(λ) − n_i^α‖²
+//! subject to λ ≥ 0,
 //!
-//! where W = diag(`wrench_weight`), ρ = `ratio_weight`, ε = `regularization`, and M moves the
-//! moment residual to the *desired ZMP* (so the moment term is f_z² ‖ZMP − ZMP_d‖² plus the yaw
-//! residual, and scaling the force does not buy ZMP accuracy). It is lifted to a sparse form:
-//! x = [λ; r; d] with the equalities A λ − r = w_d (6 rows), F_i λ − d_i = α_i ∘ f_d (3 rows per
-//! limb in contact), λ ∈ ℝ₊ⁿ (clarabel `NonnegativeConeT`), and
-//! P = blkdiag(2ε I, 2 Mᵀ W² M, 2ρ I), q = 0. The desired wrench and the ratios only enter the
-//! right-hand side b; the desired ZMP only enters the 6×6 block of P (q stays 0). Between
-//! cycles with the same contacts the solver is therefore kept and only `update_b` and
-//! `update_P` (values, same sparsity) are called before re-solving: no rebuild. The sparsity
-//! depends only on the contact *shape* (which limbs are in contact and their vertex counts);
-//! a new position, rotation or polygon of the same shape only changes the values of A, which
-//! are loaded with `update_A` (A keeps all 10 entries of every λ column, structural zeros
-//! included, and clarabel's presolve and zero dropping are disabled so updates are allowed).
-//! Solvers are cached per shape (up to [`MAX_CACHED_SOLVERS`]); one is built only the first
-//! time a shape is met (or after a settings change).
+//! where A λ is the total wrench (eq. 9, moments about c), W = diag(`wrench_weight`), M moves
+//! the moment to the *desired ZMP* (so the moment term is f_z² ‖ZMP − ZMP_d‖² plus the yaw
+//! residual; the reference point is clamped to 1 m beyond the farthest vertex from c), and
+//! f_i, n_i are the force and moment (about p_i) of limb i (eq. 8). α_i ∘ f_d and
+//! n_i^α = α_i ∘ (n_o − Σ_j p_j × α_j ∘ f_d) are the limb's share of the α-split (eq. 10-12,
+//! [`wrench::distribute`]): its force and its centre-of-pressure offset.
 //!
-//! Why the lifted form rather than a dense P = 2(AᵀW²A + …) with the desired wrench in q
-//! (`update_q`): the dense form makes the KKT factorisation dense in λ; measured with clarabel
-//! 0.11 it is 1.5× (2 limbs) to 3× (4 limbs) slower than the lifted form. Both keep the
-//! solver across cycles.
+//! **The split between limbs is decided on purpose.** The first term fixes the total wrench
+//! only; the second and third keep every limb's force *and moment* as close to its α-split
+//! as the contacts allow. Together they are strictly convex in the limb wrenches, so the
+//! optimal limb wrenches (each foot's force and CoP in double support) are unique, and two
+//! exact solvers agree on them. ρ = `ratio_weight` = 1e-3, ρ_n = `moment_ratio_weight` =
+//! 0.1 = ρ / (0.1 m)²: a limb's CoP moved by 10 cm costs as much as moving all its force to
+//! another limb. (Before, only an ε‖λ‖² term with ε = 1e-9 ≪ 1e6 = w_f² decided the moments:
+//! at the rounding-noise level, with up to ≈ 2 cm of per-foot CoP between solvers.) When
+//! the α-split is realisable it has J = 0 and is the optimum. When it is not but the total
+//! wrench is, the total deviates from the desired one by the weight ratios ρ / w_f² = 1e-9
+//! (force) and ρ_n / w_n² = 1e-3 (moment, about the desired ZMP) times the split deviation:
+//! at most 2.5e-5 m (moment / force) in the random sweep of the tests. Vertex forces with
+//! the same limb wrenches are not unique; neither solver's choice among them is part of the
+//! results' contract.
+//!
+//! As least squares, J = ‖C λ − d‖² with the rows of C (`problem`): 3 force rows `w_f ∘ e`,
+//! 3 moment rows `w_n ∘ ((p_ij − c − δ) × e)` (δ: desired ZMP − c), and per limb in contact
+//! 3 force rows `√ρ e` and 3 moment rows `√ρ_n (R_i v_j × e)`. The total-wrench rows are
+//! combinations of the limb rows (eq. 9): C has rank 6 L for L limbs in contact.
+//!
+//! # Solvers
+//!
+//! **Active-set method** ([`QpSolver::ActiveSet`], default; `active_set`): Lawson–Hanson
+//! non-negative least squares on C, warm-started with the previous passive set of the same
+//! contact shape, with a QR factorisation of the passive columns updated as columns enter
+//! and leave (Householder / Givens, fixed-capacity storage; nalgebra has no QR updating),
+//! rank handled in column space, an anti-cycling rule, an iteration cap
+//! ([`DistributionSettings::active_set_max_iter`]) and a KKT-residual check before a solution
+//! is accepted: every accepted solution has |w_j| ≤ ‖c_j‖ (1e-10 ‖r‖ + 1e-13 ‖d‖) for the
+//! positive λ_j and w_j ≤ the same for the zero ones, w = Cᵀ r, r = d − C λ ([`KKT_TOL_R`],
+//! [`KKT_TOL_D`]). Why our own: measured in issue 10 on a copy of the previous formulation
+//! (2 soles; 2 soles + 2 finger triangles at CoM height 0.55 m; 4 soles; 240 consecutive
+//! 5 ms cycles each), a warm-started Lawson–Hanson method on nalgebra took median
+//! 0.7-1.7 µs, p95 2.4-9.6 µs, cold 5-31 µs with no allocation; the `nnls` crate is accurate
+//! but took 52-165 µs with 6 allocations per solve and no warm start; `osqp` 1.0 does not
+//! build offline (its build fetches a dependency) and 0.6.3 took 170-1100 µs with 1-10 of
+//! 240 solves not solved; a semismooth-Newton dual method returned garbage on 4 limbs; and
+//! clarabel (interior point) took 263 µs (2 limbs) to 567 µs (4 limbs). `benches/qp.rs`
+//! times this implementation (warm, cold) against clarabel on the same three cases.
+//!
+//! **clarabel** ([`QpSolver::Clarabel`]; `qp`): the same J (plus ε ‖λ‖², ε =
+//! `regularization`, which only picks among vertex forces) lifted to a sparse QP, built
+//! fresh for every solve, so that its answer depends on the problem alone. It is the
+//! reference of the tests and the run-time **fallback**: a QP the active-set method does not
+//! solve within its cap, or for which it meets a singular working set, a non-finite value or
+//! a KKT residual above the bound, is solved by clarabel in the same cycle, counted in
+//! [`Distributor::fallbacks`] and named in [`QpInfo::fallback`]; the shape's warm start is
+//! dropped (the next QP of that shape starts cold, whatever the history). The status is
+//! [`QpStatus::Solved`] either way, or clarabel's failure status.
+//!
+//! # Accuracy (tests/distribution.rs)
+//!
+//! Against clarabel at tolerance 1e-12 on 3000 random QPs (1-4 limbs, tilted and yawed
+//! contacts, 3-8 vertices) and on the 2790 QPs of four generator scenarios (default plan
+//! with landings 0.1 s late and with no contact forces; the biped of Fig. 8 b, c): limb
+//! forces within 4.3e-4 N, limb moments within 1.5e-4 N m, feasible ZMP within 4.4e-9 m, the
+//! active-set objective never above clarabel's, and the KKT conditions, recomputed from
+//! the limb wrenches alone, hold to 2e-9 (normalised gradient). clarabel's own accuracy is
+//! the limit of such comparisons: an interior-point solution is only accurate to ≈ √(τ/μ)
+//! (tolerance τ, μ = min(ρ, ρ_n)) in the split between limbs; at its default τ = 1e-8 it
+//! differs from the active-set solution by up to ≈ 1 N and 0.6 mm of ZMP on the random
+//! problems (≈ 1.5e-2 N on the scenarios).
 //!
 //! # Realised ZMP
 //!
@@ -68,30 +116,38 @@
 //!
 //! # Failures
 //!
-//! Every solve checks clarabel's [`SolverStatus`]. Anything but `Solved` (including
-//! `AlmostSolved`), non-finite input, an unusable contact, a solver setup error or a panic
-//! inside clarabel yields a failure [`QpStatus`], counted in [`Distributor::failures`]; the result
-//! then carries the last feasible solution (never NaN, never a panic). Nothing is printed
-//! (clarabel's `verbose` is off).
+//! Non-finite input or an unusable contact is `InvalidInput`. A QP the active-set method
+//! does not accept goes to clarabel (above); clarabel's [`SolverStatus`] is always checked:
+//! anything but `Solved` (including `AlmostSolved`), a setup error or a panic inside
+//! clarabel yields a failure [`QpStatus`], counted in [`Distributor::failures`]; the result
+//! then carries the last feasible solution (never NaN, never a panic). Nothing is printed.
+//!
+//! # State
+//!
+//! Everything that influences later results is in `Clone` and serde (the FMU state): the
+//! settings, the warm-start passive set of each contact shape (in factorisation order), the
+//! last feasible result, vertex forces, diagnostics and counters. The problem data and the
+//! factorisation are recomputed from the inputs every QP, so a clone or a restored
+//! distributor continues bit-identically (tested with postcard, fallbacks included).
 //!
 //! # Allocation
 //!
-//! The cheap path allocates nothing. On the QP path this module allocates nothing per cycle
-//! either (b and the values of A and P are preallocated and passed to clarabel's in-place
-//! updaters, which do not allocate). clarabel's `solve` itself makes one allocation per call
-//! (≈ 400 bytes, freed before it returns): it resets its internal `Timers` at the start of
-//! every solve (`clarabel/src/timers/timers.rs`, `reset_timer("solve")` replaces the sub-timer
-//! `HashMap`) and the first `start_subtimer` re-creates the map's table. This cannot be turned
-//! off through clarabel's API. Building a solver for a new contact shape allocates the
-//! matrices and clarabel's workspace (≈ 120 allocations, ≈ 160 kB for 4 limbs).
-//! `tests/distribution.rs` measures all of this with a counting global allocator.
+//! [`Distributor::new`] allocates the QP storage once (one allocation, ≈ 59 kB: room for
+//! 4 limbs × 8 vertices × 4 edges = 128 λ and 30 rows). After that no cycle allocates, QP
+//! cycles included, also the first QP of a contact shape: the active-set method works in
+//! that fixed-capacity storage. A clarabel solve (fallback, or [`QpSolver::Clarabel`])
+//! allocates: its matrices and workspace, ≈ 120 allocations / 190 kB for 4 limbs.
+//! `tests/distribution.rs`, `tests/no_alloc.rs` and `tests/fmu_alloc.rs` count this with a
+//! counting global allocator.
 //!
 //! # Files
 //!
 //! [`settings`](DistributionSettings) (tuning, validation), `status` ([`QpStatus`],
-//! [`DistributionResult`]), `contact` (the contact model of eq. 4-7 and its validation),
-//! `check` (the cheap check, realised wrench and ZMP), `qp` (the QP assembled for clarabel),
-//! this file (the [`Distributor`]: cache of solvers, the path from check to QP).
+//! [`DistributionResult`], [`QpInfo`]), `contact` (the contact model of eq. 4-7 and its
+//! validation), `check` (the cheap check, realised wrench and ZMP), `problem` (the QP as
+//! C λ ≈ d, shared by both solvers), `active_set` (the Lawson–Hanson method), `qp` (the QP
+//! for clarabel), this file (the [`Distributor`]: warm starts, the path from check to QP,
+//! fallback).
 
 mod active_set;
 mod check;
@@ -101,7 +157,7 @@ mod qp;
 mod settings;
 mod status;
 
-pub use active_set::KKT_TOL;
+pub use active_set::{KKT_TOL_D, KKT_TOL_R};
 pub use check::zmp_on_plane;
 pub use clarabel::solver::SolverStatus;
 pub use contact::{ContactSet, PYRAMID_EDGES};

@@ -65,7 +65,7 @@ pub struct DistributionSettings {
     /// tight reference tolerance is not reached).
     pub iterative_refinement: bool,
     /// Solve the QP every cycle even when the cheap check accepts the α-split (the check is
-    /// still evaluated and reported in [`DistributionResult::feasible_input`]). For
+    /// still evaluated and reported in [`DistributionResult::feasible_input`](super::DistributionResult::feasible_input)). For
     /// verification, or to always get the optimised distribution. Default `false`.
     pub always_solve: bool,
 }

@@ -59,7 +59,7 @@ enum SolverStatusDef {
     CallbackTerminated,
 }
 
-/// Outcome of one [`Distributor::solve`].
+/// Outcome of one [`Distributor::solve`](super::Distributor::solve).
 ///
 /// The FMU reports it as a stable integer (`crate::fmi::qp_status_code`): 0 = not needed,
 /// 1 = solved, ≥ 2 = failure (the result then holds the previous feasible solution).
@@ -119,7 +119,7 @@ impl std::fmt::Display for QpStatus {
     }
 }
 
-/// Result of one [`Distributor::solve`].
+/// Result of one [`Distributor::solve`](super::Distributor::solve).
 ///
 /// On failure (`!status.is_feasible()`), `limbs`, `total` and `zmp` are those of the last
 /// feasible result (all zero before the first one).
@@ -135,7 +135,7 @@ pub struct DistributionResult {
     /// Feasible ZMP: centre of pressure of `total` on the plane z = z_ref (module docs).
     pub zmp: Vector3<f64>,
     /// `true` when the α-split of the desired wrench passed the cheap check (status
-    /// `NotNeeded`, or a QP run anyway with [`DistributionSettings::always_solve`], whatever
+    /// `NotNeeded`, or a QP run anyway with [`DistributionSettings::always_solve`](super::DistributionSettings::always_solve), whatever
     /// its outcome); `false` when the check rejected it or the input was invalid.
     pub feasible_input: bool,
 }
@@ -155,7 +155,7 @@ pub enum ActiveSetFailure {
     KktResidual,
 }
 
-/// Diagnostics of the most recent QP ([`Distributor::last_qp`]).
+/// Diagnostics of the most recent QP ([`Distributor::last_qp`](super::Distributor::last_qp)).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct QpInfo {
     /// Solver that produced the result (clarabel also for a fallback).
