@@ -476,3 +476,150 @@ impl ActiveSet {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::contact::pyramid_edges;
+    use super::super::settings::DistributionSettings;
+    use super::*;
+    use crate::generator::plan::Contact;
+    use crate::generator::wrench::{distribute, Wrench};
+    use nalgebra::{DMatrix, DVector, Vector2, Vector3};
+
+    /// Two soles and two finger triangles, a desired wrench with the ZMP beyond the toes.
+    fn problem() -> Problem {
+        let sole = [[0.12, 0.07], [-0.12, 0.07], [-0.12, -0.07], [0.12, -0.07]];
+        let hand = [[0.05, 0.0], [-0.03, 0.04], [-0.03, -0.04]];
+        let c = |x: f64, y: f64, z: f64, v: &[[f64; 2]], n: Vector3<f64>| {
+            let v: Vec<Vector2<f64>> = v.iter().map(|&[a, b]| Vector2::new(a, b)).collect();
+            Contact::new(Vector3::new(x, y, z), n, &v, Vector3::repeat(0.25)).unwrap()
+        };
+        let cs = [
+            c(0.0, 0.1, 0.0, &sole, Vector3::z()),
+            c(0.0, -0.1, 0.0, &sole, Vector3::z()),
+            c(0.5, 0.25, 0.3, &hand, Vector3::new(-0.3, 0.1, 1.0)),
+            c(0.5, -0.25, 0.3, &hand, Vector3::new(-0.3, -0.1, 1.0)),
+        ];
+        let set = [Some(&cs[0]), Some(&cs[1]), Some(&cs[2]), Some(&cs[3])];
+        let s = DistributionSettings::default();
+        let mut p = Problem::new();
+        p.load_geometry(&set, &pyramid_edges(s.friction));
+        let f = Vector3::new(80.0, -30.0, 500.0);
+        let zmp = Vector3::new(0.4, 0.05, 0.1);
+        let w = Wrench {
+            force: f,
+            moment: zmp.cross(&f),
+        };
+        let alpha = [Vector3::repeat(0.25); 4];
+        let split = distribute(&w, &alpha, &cs.each_ref().map(|c| c.position));
+        p.load_cycle(&w, &split, 0.1, Vector3::zeros(), &s);
+        p
+    }
+
+    /// The passive columns as a dense matrix, and d.
+    fn dense(p: &Problem, cols: &[u8]) -> (DMatrix<f64>, DVector<f64>) {
+        let mut c = [0.0; MAX_ROWS];
+        let mut a = DMatrix::zeros(p.m, cols.len());
+        for (k, &j) in cols.iter().enumerate() {
+            p.column(j as usize, &mut c);
+            for r in 0..p.m {
+                a[(r, k)] = c[r];
+            }
+        }
+        (a, DVector::from_column_slice(&p.d[..p.m]))
+    }
+
+    #[test]
+    fn updated_factorisation_solves_as_accurately_as_a_fresh_qr_through_log_overflows() {
+        let p = problem();
+        let mut s = ActiveSet::new();
+        s.reset(&p);
+        s.in_p[..p.n].fill(false);
+        let mut seed = 12345u64;
+        let mut next = |n: usize| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 33) as usize) % n
+        };
+        let (mut appends, mut deletes, mut worst) = (0, 0, 0.0f64);
+        for op in 0..3000 {
+            // Keep between 4 and 20 columns: grow when small, shrink when large.
+            let grow = s.k < 4 || (s.k < 20 && next(2) == 0);
+            if grow {
+                let j = next(p.n);
+                if s.in_p[j] {
+                    continue;
+                }
+                if s.append(&p, j).unwrap() {
+                    appends += 1;
+                }
+            } else {
+                let pos = next(s.k);
+                s.delete(&p, pos).unwrap();
+                deletes += 1;
+            }
+            assert!(s.ls(), "op {op}");
+            // Reference: nalgebra's Householder QR of the same columns. Random column sets
+            // can be nearly dependent (κ up to ≈ 1e10), so the solutions are compared by
+            // what least squares guarantees: the normal-equation residual Cᵀ (d − C z) and
+            // the residual norm.
+            let (a, d) = dense(&p, s.passive());
+            let qr = a.clone().qr();
+            let want = qr.r().solve_upper_triangular(&(qr.q().transpose() * &d)).unwrap();
+            let got = DVector::from_column_slice(&s.zp[..s.k]);
+            let (rg, rw) = (&d - &a * &got, &d - &a * &want);
+            let (gg, gw) = ((a.transpose() * &rg).amax(), (a.transpose() * &rw).amax());
+            let floor = 1e-14 * a.norm() * d.norm();
+            assert!(gg <= 10.0 * gw + floor, "op {op}: Cᵀ r {gg:e} vs fresh QR {gw:e}");
+            assert!((rg.norm() - rw.norm()).abs() <= 1e-12 * d.norm(), "op {op}: ‖r‖");
+            worst = worst.max(gg / (a.norm() * d.norm()));
+        }
+        // The logs overflowed many times (refactorisations) and both updates ran often.
+        assert!(
+            appends > 1000 && deletes > 1000,
+            "{appends} appends, {deletes} deletes"
+        );
+        assert!(appends > 2 * MAX_HOUSE && deletes * 8 > MAX_GIVENS);
+        println!("{appends} appends, {deletes} deletes; largest ‖Cᵀ r‖ / (‖C‖ ‖d‖) {worst:e}");
+    }
+
+    #[test]
+    fn solution_satisfies_the_kkt_conditions_warm_and_cold() {
+        let p = problem();
+        let mut s = ActiveSet::new();
+        let cold = s.solve(&p, &[], 200).unwrap();
+        let mut warm_set = [0u8; MAX_PASSIVE];
+        let k = s.passive().len();
+        warm_set[..k].copy_from_slice(s.passive());
+        let x_cold = s.x;
+        // Warm from the optimal set: one least-squares solve, same solution.
+        let warm = s.solve(&p, &warm_set[..k], 200).unwrap();
+        assert_eq!(warm.iterations, 1);
+        assert!(cold.iterations > 5);
+        for j in 0..p.n {
+            assert!((s.x[j] - x_cold[j]).abs() <= 1e-12, "λ_{j}");
+        }
+        // A warm start from a poor guess (every other column) still converges.
+        let guess: Vec<u8> = (0..p.n as u8).step_by(2).collect();
+        let r = s.solve(&p, &guess, 200).unwrap();
+        assert!(r.kkt <= 1.0 && (r.objective - cold.objective).abs() <= 1e-12 * cold.objective);
+        // Dual feasibility and complementarity, from scratch.
+        let y = p.limb_wrenches_dense(&s.x);
+        let (mut res, mut w) = ([0.0; MAX_ROWS], [0.0; MAX_LAMBDA]);
+        p.residual(&y, &mut res);
+        p.dual(&res, &mut w);
+        let rn = res[..p.m].iter().map(|v| v * v).sum::<f64>().sqrt();
+        for j in 0..p.n {
+            let bound = p.column_norm(j) * (KKT_TOL_R * rn + KKT_TOL_D * p.d_norm);
+            assert!(s.x[j] >= 0.0);
+            if s.x[j] > 0.0 {
+                assert!(w[j].abs() <= bound, "passive λ_{j}: dual {}", w[j]);
+            } else {
+                assert!(w[j] <= bound, "λ_{j} = 0: dual {}", w[j]);
+            }
+        }
+        // An iteration cap below the need is reported, not hidden.
+        assert_eq!(s.solve(&p, &[], 3), Err(ActiveSetFailure::IterationLimit));
+    }
+}
