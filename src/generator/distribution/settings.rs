@@ -3,8 +3,9 @@
 
 /// Default of [`DistributionSettings::moment_ratio_weight`].
 pub const MOMENT_RATIO_WEIGHT_DEFAULT: f64 = 0.1;
-/// Default of [`DistributionSettings::active_set_max_iter`].
-pub const ACTIVE_SET_MAX_ITER_DEFAULT: u32 = 200;
+/// Default of [`DistributionSettings::active_set_max_iter`]: about 3× the most least-squares
+/// solves seen on any test QP (35, cold, 4 limbs), ≈ 100 µs of active-set work at most.
+pub const ACTIVE_SET_MAX_ITER_DEFAULT: u32 = 100;
 
 /// Names of the six wrench components, in the order of [`DistributionSettings::wrench_weight`].
 pub const WRENCH_COMPONENTS: [&str; 6] = [
