@@ -4,7 +4,8 @@
 /// Default of [`DistributionSettings::moment_ratio_weight`].
 pub const MOMENT_RATIO_WEIGHT_DEFAULT: f64 = 0.1;
 /// Default of [`DistributionSettings::active_set_max_iter`]: about 3× the most least-squares
-/// solves seen on any test QP (35, cold, 4 limbs), ≈ 100 µs of active-set work at most.
+/// solves seen on any test QP (35, cold, 4 limbs); a cold 4-limb solve of ≈ 25 takes
+/// ≈ 15 µs in benches/qp.rs, so the cap bounds the active-set work to well under 100 µs.
 pub const ACTIVE_SET_MAX_ITER_DEFAULT: u32 = 100;
 
 /// Names of the six wrench components, in the order of [`DistributionSettings::wrench_weight`].
