@@ -2,8 +2,6 @@
 //! cheap check, QP (warm-started active-set method; clarabel as reference and fallback),
 //! warm start, failure path, allocations, deterministic state, the tie-break.
 
-mod common;
-
 use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::distribution::{
     zmp_on_plane, ActiveSetFailure, DistributionError, DistributionResult, DistributionSettings, Distributor,
@@ -1500,14 +1498,14 @@ fn compare(
 
 /// A random contact polygon (limb frame): sole, finger triangle, square or a regular
 /// 3..8-gon.
-fn random_polygon(rng: &mut Lcg) -> Vec<[f64; 2]> {
-    match (rng.next() * 4.0) as usize {
+fn random_polygon(rng: &mut fastrand::Rng) -> Vec<[f64; 2]> {
+    match (rng.f64() * 4.0) as usize {
         0 => SOLE.to_vec(),
         1 => HAND.to_vec(),
         2 => vec![[0.04, 0.04], [-0.04, 0.04], [-0.04, -0.04], [0.04, -0.04]],
         _ => {
-            let n = 3 + (rng.next() * 6.0) as usize;
-            let r = rng.range(0.03, 0.12);
+            let n = 3 + (rng.f64() * 6.0) as usize;
+            let r = uniform(rng, 0.03, 0.12);
             (0..n)
                 .map(|k| {
                     let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
@@ -1524,32 +1522,36 @@ fn active_set_equals_clarabel_on_random_contact_configurations() {
         always_solve: true,
         ..Default::default()
     };
-    let mut rng = Lcg(7);
+    let mut rng = rng(7);
     let (mut n, mut skipped, mut worst, mut kkt_worst) = (0, 0, [0.0f64; 5], [0.0f64; 2]);
     let (mut iterations, mut iterations_max) = (0u64, 0u32);
     for case in 0..500 {
         // 1-4 limbs: feet near the origin, hands ahead, tilted up to 0.6 rad, yawed.
-        let limbs = 1 + (rng.next() * 4.0) as usize;
+        let limbs = 1 + (rng.f64() * 4.0) as usize;
         let mut cs = Vec::new();
         for i in 0..limbs {
             let tilt = if i >= 2 {
-                rng.range(0.0, 0.6)
+                uniform(&mut rng, 0.0, 0.6)
             } else {
-                rng.range(0.0, 0.15)
+                uniform(&mut rng, 0.0, 0.15)
             };
-            let r = (Rotation3::from_axis_angle(&Vector3::z_axis(), rng.range(-0.5, 0.5))
+            let r = (Rotation3::from_axis_angle(&Vector3::z_axis(), uniform(&mut rng, -0.5, 0.5))
                 * Rotation3::from_axis_angle(&Vector3::y_axis(), -tilt)
-                * Rotation3::from_axis_angle(&Vector3::x_axis(), rng.range(-0.1, 0.1)))
+                * Rotation3::from_axis_angle(&Vector3::x_axis(), uniform(&mut rng, -0.1, 0.1)))
             .into_inner();
             let side = if i % 2 == 0 { 1.0 } else { -1.0 };
             let p = if i < 2 {
                 Vector3::new(
-                    rng.range(-0.2, 0.3),
-                    side * 0.1 + rng.range(-0.05, 0.05),
-                    rng.range(-0.02, 0.05),
+                    uniform(&mut rng, -0.2, 0.3),
+                    side * 0.1 + uniform(&mut rng, -0.05, 0.05),
+                    uniform(&mut rng, -0.02, 0.05),
                 )
             } else {
-                Vector3::new(rng.range(0.3, 0.6), side * 0.25, rng.range(0.0, 0.8))
+                Vector3::new(
+                    uniform(&mut rng, 0.3, 0.6),
+                    side * 0.25,
+                    uniform(&mut rng, 0.0, 0.8),
+                )
             };
             cs.push(contact(p, r, &random_polygon(&mut rng)));
         }
@@ -1557,7 +1559,7 @@ fn active_set_equals_clarabel_on_random_contact_configurations() {
         let mut alpha = [Vector3::zeros(); LIMB_COUNT];
         let mut sum = 0.0;
         for a in alpha.iter_mut().take(limbs) {
-            *a = ratio(rng.range(0.05, 1.0));
+            *a = ratio(uniform(&mut rng, 0.05, 1.0));
             sum += a.x;
         }
         for a in &mut alpha {
@@ -1566,8 +1568,16 @@ fn active_set_equals_clarabel_on_random_contact_configurations() {
         let mut d = Distributor::new(settings).unwrap();
         let mut c = reference(settings);
         // 6 consecutive cycles (warm starts) with a drifting CoM acceleration.
-        let com0 = Vector3::new(rng.range(-0.1, 0.5), rng.range(-0.15, 0.15), rng.range(0.5, 0.9));
-        let acc0 = Vector3::new(rng.range(-6.0, 6.0), rng.range(-4.0, 4.0), rng.range(-3.0, 3.0));
+        let com0 = Vector3::new(
+            uniform(&mut rng, -0.1, 0.5),
+            uniform(&mut rng, -0.15, 0.15),
+            uniform(&mut rng, 0.5, 0.9),
+        );
+        let acc0 = Vector3::new(
+            uniform(&mut rng, -6.0, 6.0),
+            uniform(&mut rng, -4.0, 4.0),
+            uniform(&mut rng, -3.0, 3.0),
+        );
         for k in 0..6 {
             let com = com0 + Vector3::new(0.003 * k as f64, 0.0, 0.0);
             let acc = acc0 + Vector3::new(0.05 * k as f64, -0.03 * k as f64, 0.0);
