@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{d096e36b-f489-0757-ec0e-62fb81cb61d0}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{87415535-203e-291d-be28-7390fa50fa18}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MultiContactCoM" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -383,282 +383,286 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 87 -->
+    <ScalarVariable name="qpFallbacks" valueReference="228" description="QPs of the feasible-ZMP force distribution solved by the clarabel fallback since initialization (the warm-started active-set method did not converge or met a singular working set)." causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 88 -->
     <ScalarVariable name="computeTime" valueReference="225" description="Wall-clock time spent in the control cycles of the last fmi2DoStep. Non-deterministic (with computeTimeMax the only such outputs): excluded from reproducibility guarantees and from FMU states." causality="output" variability="continuous" initial="calculated">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- index 88 -->
+    <!-- index 89 -->
     <ScalarVariable name="computeTimeMax" valueReference="226" description="Largest computeTime of one fmi2DoStep since instantiation or fmi2Reset (the worst case seen). Non-deterministic; not part of FMU states." causality="output" variability="continuous" initial="calculated">
       <Real unit="us"/>
     </ScalarVariable>
-    <!-- index 89 -->
+    <!-- index 90 -->
     <ScalarVariable name="leftFoot.position.x" valueReference="300" description="Reference position of the left foot (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 90 -->
+    <!-- index 91 -->
     <ScalarVariable name="leftFoot.position.y" valueReference="301" description="Reference position of the left foot (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 91 -->
+    <!-- index 92 -->
     <ScalarVariable name="leftFoot.position.z" valueReference="302" description="Reference position of the left foot (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 92 -->
+    <!-- index 93 -->
     <ScalarVariable name="leftFoot.velocity.x" valueReference="303" description="Reference velocity of the left foot, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 93 -->
+    <!-- index 94 -->
     <ScalarVariable name="leftFoot.velocity.y" valueReference="304" description="Reference velocity of the left foot, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 94 -->
+    <!-- index 95 -->
     <ScalarVariable name="leftFoot.velocity.z" valueReference="305" description="Reference velocity of the left foot, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 95 -->
+    <!-- index 96 -->
     <ScalarVariable name="leftFoot.inContact" valueReference="306" description="The left foot is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 96 -->
+    <!-- index 97 -->
     <ScalarVariable name="leftFoot.contactDetected" valueReference="307" description="Contact of the left foot detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 97 -->
+    <!-- index 98 -->
     <ScalarVariable name="leftFoot.ratio.x" valueReference="308" description="Force distribution ratio alpha of the left foot (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 98 -->
+    <!-- index 99 -->
     <ScalarVariable name="leftFoot.ratio.y" valueReference="309" description="Force distribution ratio alpha of the left foot (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 99 -->
+    <!-- index 100 -->
     <ScalarVariable name="leftFoot.ratio.z" valueReference="310" description="Force distribution ratio alpha of the left foot (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 100 -->
+    <!-- index 101 -->
     <ScalarVariable name="leftFoot.force.x" valueReference="311" description="Reference force of the left foot (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 101 -->
+    <!-- index 102 -->
     <ScalarVariable name="leftFoot.force.y" valueReference="312" description="Reference force of the left foot (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 102 -->
+    <!-- index 103 -->
     <ScalarVariable name="leftFoot.force.z" valueReference="313" description="Reference force of the left foot (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 103 -->
+    <!-- index 104 -->
     <ScalarVariable name="leftFoot.moment.x" valueReference="314" description="Reference moment of the left foot about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 104 -->
+    <!-- index 105 -->
     <ScalarVariable name="leftFoot.moment.y" valueReference="315" description="Reference moment of the left foot about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 105 -->
+    <!-- index 106 -->
     <ScalarVariable name="leftFoot.moment.z" valueReference="316" description="Reference moment of the left foot about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 106 -->
+    <!-- index 107 -->
     <ScalarVariable name="rightFoot.position.x" valueReference="350" description="Reference position of the right foot (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 107 -->
+    <!-- index 108 -->
     <ScalarVariable name="rightFoot.position.y" valueReference="351" description="Reference position of the right foot (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 108 -->
+    <!-- index 109 -->
     <ScalarVariable name="rightFoot.position.z" valueReference="352" description="Reference position of the right foot (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 109 -->
+    <!-- index 110 -->
     <ScalarVariable name="rightFoot.velocity.x" valueReference="353" description="Reference velocity of the right foot, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 110 -->
+    <!-- index 111 -->
     <ScalarVariable name="rightFoot.velocity.y" valueReference="354" description="Reference velocity of the right foot, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 111 -->
+    <!-- index 112 -->
     <ScalarVariable name="rightFoot.velocity.z" valueReference="355" description="Reference velocity of the right foot, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 112 -->
+    <!-- index 113 -->
     <ScalarVariable name="rightFoot.inContact" valueReference="356" description="The right foot is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 113 -->
+    <!-- index 114 -->
     <ScalarVariable name="rightFoot.contactDetected" valueReference="357" description="Contact of the right foot detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 114 -->
+    <!-- index 115 -->
     <ScalarVariable name="rightFoot.ratio.x" valueReference="358" description="Force distribution ratio alpha of the right foot (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 115 -->
+    <!-- index 116 -->
     <ScalarVariable name="rightFoot.ratio.y" valueReference="359" description="Force distribution ratio alpha of the right foot (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 116 -->
+    <!-- index 117 -->
     <ScalarVariable name="rightFoot.ratio.z" valueReference="360" description="Force distribution ratio alpha of the right foot (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 117 -->
+    <!-- index 118 -->
     <ScalarVariable name="rightFoot.force.x" valueReference="361" description="Reference force of the right foot (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 118 -->
+    <!-- index 119 -->
     <ScalarVariable name="rightFoot.force.y" valueReference="362" description="Reference force of the right foot (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 119 -->
+    <!-- index 120 -->
     <ScalarVariable name="rightFoot.force.z" valueReference="363" description="Reference force of the right foot (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 120 -->
+    <!-- index 121 -->
     <ScalarVariable name="rightFoot.moment.x" valueReference="364" description="Reference moment of the right foot about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 121 -->
+    <!-- index 122 -->
     <ScalarVariable name="rightFoot.moment.y" valueReference="365" description="Reference moment of the right foot about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 122 -->
+    <!-- index 123 -->
     <ScalarVariable name="rightFoot.moment.z" valueReference="366" description="Reference moment of the right foot about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 123 -->
+    <!-- index 124 -->
     <ScalarVariable name="leftHand.position.x" valueReference="400" description="Reference position of the left hand (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 124 -->
+    <!-- index 125 -->
     <ScalarVariable name="leftHand.position.y" valueReference="401" description="Reference position of the left hand (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 125 -->
+    <!-- index 126 -->
     <ScalarVariable name="leftHand.position.z" valueReference="402" description="Reference position of the left hand (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 126 -->
+    <!-- index 127 -->
     <ScalarVariable name="leftHand.velocity.x" valueReference="403" description="Reference velocity of the left hand, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 127 -->
+    <!-- index 128 -->
     <ScalarVariable name="leftHand.velocity.y" valueReference="404" description="Reference velocity of the left hand, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 128 -->
+    <!-- index 129 -->
     <ScalarVariable name="leftHand.velocity.z" valueReference="405" description="Reference velocity of the left hand, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 129 -->
+    <!-- index 130 -->
     <ScalarVariable name="leftHand.inContact" valueReference="406" description="The left hand is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 130 -->
+    <!-- index 131 -->
     <ScalarVariable name="leftHand.contactDetected" valueReference="407" description="Contact of the left hand detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 131 -->
+    <!-- index 132 -->
     <ScalarVariable name="leftHand.ratio.x" valueReference="408" description="Force distribution ratio alpha of the left hand (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 132 -->
+    <!-- index 133 -->
     <ScalarVariable name="leftHand.ratio.y" valueReference="409" description="Force distribution ratio alpha of the left hand (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 133 -->
+    <!-- index 134 -->
     <ScalarVariable name="leftHand.ratio.z" valueReference="410" description="Force distribution ratio alpha of the left hand (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 134 -->
+    <!-- index 135 -->
     <ScalarVariable name="leftHand.force.x" valueReference="411" description="Reference force of the left hand (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 135 -->
+    <!-- index 136 -->
     <ScalarVariable name="leftHand.force.y" valueReference="412" description="Reference force of the left hand (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 136 -->
+    <!-- index 137 -->
     <ScalarVariable name="leftHand.force.z" valueReference="413" description="Reference force of the left hand (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 137 -->
+    <!-- index 138 -->
     <ScalarVariable name="leftHand.moment.x" valueReference="414" description="Reference moment of the left hand about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 138 -->
+    <!-- index 139 -->
     <ScalarVariable name="leftHand.moment.y" valueReference="415" description="Reference moment of the left hand about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 139 -->
+    <!-- index 140 -->
     <ScalarVariable name="leftHand.moment.z" valueReference="416" description="Reference moment of the left hand about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 140 -->
+    <!-- index 141 -->
     <ScalarVariable name="rightHand.position.x" valueReference="450" description="Reference position of the right hand (contact position in contact, else swing trajectory), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 141 -->
+    <!-- index 142 -->
     <ScalarVariable name="rightHand.position.y" valueReference="451" description="Reference position of the right hand (contact position in contact, else swing trajectory), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 142 -->
+    <!-- index 143 -->
     <ScalarVariable name="rightHand.position.z" valueReference="452" description="Reference position of the right hand (contact position in contact, else swing trajectory), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index 143 -->
+    <!-- index 144 -->
     <ScalarVariable name="rightHand.velocity.x" valueReference="453" description="Reference velocity of the right hand, x." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 144 -->
+    <!-- index 145 -->
     <ScalarVariable name="rightHand.velocity.y" valueReference="454" description="Reference velocity of the right hand, y." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 145 -->
+    <!-- index 146 -->
     <ScalarVariable name="rightHand.velocity.z" valueReference="455" description="Reference velocity of the right hand, z." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
-    <!-- index 146 -->
+    <!-- index 147 -->
     <ScalarVariable name="rightHand.inContact" valueReference="456" description="The right hand is in contact according to the (timing-adjusted) plan." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 147 -->
+    <!-- index 148 -->
     <ScalarVariable name="rightHand.contactDetected" valueReference="457" description="Contact of the right hand detected from the measured wrench (equals inContact without sensing)." causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- index 148 -->
+    <!-- index 149 -->
     <ScalarVariable name="rightHand.ratio.x" valueReference="458" description="Force distribution ratio alpha of the right hand (eq. 12), x." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 149 -->
+    <!-- index 150 -->
     <ScalarVariable name="rightHand.ratio.y" valueReference="459" description="Force distribution ratio alpha of the right hand (eq. 12), y." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 150 -->
+    <!-- index 151 -->
     <ScalarVariable name="rightHand.ratio.z" valueReference="460" description="Force distribution ratio alpha of the right hand (eq. 12), z." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
-    <!-- index 151 -->
+    <!-- index 152 -->
     <ScalarVariable name="rightHand.force.x" valueReference="461" description="Reference force of the right hand (eq. 10-12, world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 152 -->
+    <!-- index 153 -->
     <ScalarVariable name="rightHand.force.y" valueReference="462" description="Reference force of the right hand (eq. 10-12, world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 153 -->
+    <!-- index 154 -->
     <ScalarVariable name="rightHand.force.z" valueReference="463" description="Reference force of the right hand (eq. 10-12, world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 154 -->
+    <!-- index 155 -->
     <ScalarVariable name="rightHand.moment.x" valueReference="464" description="Reference moment of the right hand about its position (world frame), x." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 155 -->
+    <!-- index 156 -->
     <ScalarVariable name="rightHand.moment.y" valueReference="465" description="Reference moment of the right hand about its position (world frame), y." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <!-- index 156 -->
+    <!-- index 157 -->
     <ScalarVariable name="rightHand.moment.z" valueReference="466" description="Reference moment of the right hand about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
@@ -761,6 +765,7 @@
       <Unknown index="154" dependencies=""/>
       <Unknown index="155" dependencies=""/>
       <Unknown index="156" dependencies=""/>
+      <Unknown index="157" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
@@ -789,9 +794,9 @@
       <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
       <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
       <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="87" dependencies=""/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
       <Unknown index="88" dependencies=""/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="89" dependencies=""/>
       <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
       <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
       <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
@@ -859,6 +864,7 @@
       <Unknown index="154" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
       <Unknown index="155" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
       <Unknown index="156" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="157" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

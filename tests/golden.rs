@@ -66,6 +66,7 @@ fn hash_output(h: &mut Fnv, o: &Output) {
     h.f(o.timing_shift);
     h.word(u64::from(o.missed_contacts));
     h.word(qp_code(o) as u32 as u64);
+    h.word(o.qp_fallbacks);
     h.v(&o.feasible_zmp);
     for l in &o.limbs {
         h.word(u64::from(l.in_contact));

@@ -643,6 +643,12 @@ const OUTPUTS: &[Row] = &[
         |o, _| qp_status_code(&o.qp_status),
         "Feasible-ZMP force distribution this cycle: 0 = not needed, 1 = solved, >= 2 = failure (previous solution kept).",
     ),
+    integer_output(
+        "qpFallbacks",
+        228,
+        |o, _| count(o.qp_fallbacks),
+        "QPs of the feasible-ZMP force distribution solved by the clarabel fallback since initialization (the warm-started active-set method did not converge or met a singular working set).",
+    ),
     Row::new(
         "computeTime",
         225,
@@ -1079,11 +1085,11 @@ mod tests {
     #[test]
     fn table_is_well_formed() {
         let t = Table::from_variables(build_variables()).expect("table");
-        // 18 parameters, 30 + 12 inputs, 28 scalar outputs + 4 limbs x 17.
+        // 18 parameters, 30 + 12 inputs, 29 scalar outputs + 4 limbs x 17.
         let count = |c| t.variables().iter().filter(|v| v.causality == c).count();
         assert_eq!(count(Causality::Parameter), 18);
         assert_eq!(count(Causality::Input), 42);
-        assert_eq!(count(Causality::Output), 28 + 4 * 17);
+        assert_eq!(count(Causality::Output), 29 + 4 * 17);
         for v in t.variables() {
             assert_eq!(t.by_vr(v.vr).map(|x| &x.name), Some(&v.name));
             assert_eq!(t.by_name(&v.name).map(|x| x.vr), Some(v.vr), "{}", v.name);

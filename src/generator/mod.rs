@@ -240,6 +240,7 @@ impl Generator {
             now: &now,
             limbs: &self.limbs.refs,
             distribution: &dist,
+            qp_fallbacks: self.distributor.fallbacks(),
             normal_force,
             notices,
         }

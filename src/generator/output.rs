@@ -76,6 +76,9 @@ pub struct Output {
     /// Outcome of the feasible-ZMP force distribution this cycle (a failure keeps the previous
     /// feasible solution).
     pub qp_status: QpStatus,
+    /// QPs solved by the clarabel fallback since the start, because the active-set method did
+    /// not converge or met a singular working set (0 on every run the tests know).
+    pub qp_fallbacks: u64,
     /// Feasible ZMP realisable by the current contacts (equals `zmp` when no QP was needed) \[m\].
     pub feasible_zmp: Vector3<f64>,
     /// Per-limb outputs (index = `Limb::index`).
@@ -141,6 +144,7 @@ pub(super) struct OutputParts<'a> {
     pub now: &'a PlanSample,
     pub limbs: &'a [LimbRef; LIMB_COUNT],
     pub distribution: &'a DistributionResult,
+    pub qp_fallbacks: u64,
     pub normal_force: [f64; LIMB_COUNT],
     pub notices: Notices,
 }
@@ -165,6 +169,7 @@ impl OutputParts<'_> {
             zmp: m.zmp,
             planned_zmp: m.planned_zmp,
             qp_status: d.status,
+            qp_fallbacks: self.qp_fallbacks,
             feasible_zmp: d.zmp,
             notices: self.notices,
             ..Output::default()
