@@ -1,15 +1,13 @@
-//! Benchmarks of issues 3 and 4: control cycles with contact sensing and timing adjustment,
-//! the feasible-ZMP QP with 2 and 4 limbs, and `fmi2DoStep` through the C API against the
-//! core `Generator::step`.
+//! Benchmarks of the control cycle through the FMU: cycles with contact sensing and timing
+//! adjustment, `fmi2DoStep` through the C API against the core `Generator::step`, and the
+//! worst case of every `fmi2DoStep` of whole walks (issue 10). The feasible-ZMP QP alone is
+//! `benches/qp.rs`.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use multicontact_com::fmi::qp_status_code;
-use multicontact_com::generator::distribution::{DistributionSettings, Distributor};
 use multicontact_com::generator::params::Params;
-use multicontact_com::generator::plan::{Contact, Plan};
-use multicontact_com::generator::wrench::{centroidal_wrench, Wrench};
+use multicontact_com::generator::plan::Plan;
 use multicontact_com::generator::{Generator, StepInput};
-use nalgebra::{Vector2, Vector3};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -140,51 +138,6 @@ fn timing(c: &mut Criterion) {
     group.finish();
 }
 
-fn sole(x: f64, y: f64, ratio: f64) -> Contact {
-    let v = [[0.12, 0.07], [-0.12, 0.07], [-0.12, -0.07], [0.12, -0.07]].map(|[a, b]| Vector2::new(a, b));
-    Contact::new(Vector3::new(x, y, 0.0), Vector3::z(), &v, Vector3::repeat(ratio)).unwrap()
-}
-
-fn qp(c: &mut Criterion) {
-    let mut group = c.benchmark_group("qp");
-    group.measurement_time(Duration::from_secs(4)).sample_size(30);
-    let (m, g) = (65.0, 9.8);
-    // Desired CoM acceleration pushing the ZMP 6 cm beyond the toes: infeasible, so every
-    // call runs the QP (re-using the solver, only the right-hand side changes).
-    let cases: [(&str, Vec<Contact>); 2] = [
-        ("2_limbs", vec![sole(0.0, 0.1, 0.5), sole(0.0, -0.1, 0.5)]),
-        (
-            "4_limbs_4_vertices",
-            vec![
-                sole(0.0, 0.1, 0.3),
-                sole(0.0, -0.1, 0.3),
-                sole(0.45, 0.25, 0.2),
-                sole(0.45, -0.25, 0.2),
-            ],
-        ),
-    ];
-    for (name, contacts) in cases {
-        let mut d = Distributor::new(DistributionSettings::default()).unwrap();
-        let set: [Option<&Contact>; 4] = std::array::from_fn(|i| contacts.get(i));
-        let alpha: [Vector3<f64>; 4] =
-            std::array::from_fn(|i| contacts.get(i).map_or(Vector3::zeros(), |c| c.ratio));
-        let mut k = 0u32;
-        group.bench_function(name, |b| {
-            b.iter(|| {
-                k = k.wrapping_add(1);
-                let acc = Vector3::new(-0.6 * g / 0.8 - 0.01 * (k % 7) as f64, 0.1, 0.0);
-                let com = Vector3::new(0.25, 0.0, 0.8);
-                let w: Wrench = centroidal_wrench(m, g, &com, &acc);
-                let r = d.solve(&set, &w, &alpha);
-                assert_eq!(qp_status_code(&r.status), 1, "the QP must run and solve");
-                black_box(r.zmp.x)
-            })
-        });
-        println!("qp/{name}: {} interior-point iterations", d.last_iterations());
-    }
-    group.finish();
-}
-
 fn fmu(c: &mut Criterion) {
     use fmu_support::{vr, Fmu, Slave, OK};
     let mut group = c.benchmark_group("fmi");
@@ -246,5 +199,74 @@ fn fmu(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, timing, qp, fmu);
+/// Every `fmi2DoStep` of whole walks of the default plan (5 ms steps, three repetitions),
+/// timed one by one: mean, p99 and max, for the worst-case budget of issue 10. Three runs:
+/// contacts as planned (sensing off); sensing on with every landing reported 0.1 s late (each
+/// landing limb's measured force from its phase's nominal duration + 0.1 s on, every planned
+/// stance 200 N); sensing on with no contact force at all (every landing missed, the QP runs
+/// often). Not a criterion statistic: the tail of the distribution is the point.
+fn worst_case(_: &mut Criterion) {
+    use fmu_support::{vr, Fmu, Slave, OK};
+    use multicontact_com::generator::limb::Limb;
+    let plan = Plan::default_plan();
+    let end = plan.nominal_duration() + 2.0;
+    let lands = |j: usize, i: usize| {
+        j + 1 < plan.phases.len() && plan.phases[j].contacts[i].is_none() && plan.phases[j + 1].contacts[i].is_some()
+    };
+    let force_vrs: Vec<u32> = Limb::ALL
+        .iter()
+        .map(|l| vr(&format!("{}.measured.force.z", l.fmi_name())))
+        .collect();
+    let contact_vrs: Vec<u32> = Limb::ALL
+        .iter()
+        .map(|l| vr(&format!("{}.inContact", l.fmi_name())))
+        .collect();
+    let (phase_vr, start_vr, qp_vr) = (vr("phase"), vr("phaseStart"), vr("qpStatus"));
+    for run in ["planned", "late_0.1s", "no_contact_force"] {
+        let mut times = Vec::with_capacity(3 * (end / 0.005) as usize + 3);
+        let mut qp_cycles = 0usize;
+        for rep in 0..3 {
+            let mut s = Slave::new(Fmu::get(), &format!("worst{rep}"), false);
+            assert_eq!(s.set_bool("contactSensing", run != "planned"), OK);
+            s.init(0.0);
+            let mut t = 0.0;
+            while t < end {
+                if run == "late_0.1s" {
+                    let (_, ph) = s.get_ints(&[phase_vr]);
+                    let (_, st) = s.get_reals(&[start_vr]);
+                    let (_, on) = s.get_bools(&contact_vrs);
+                    let j = ph[0] as usize;
+                    let forces: Vec<f64> = (0..4)
+                        .map(|i| {
+                            let late = lands(j, i) && t - st[0] >= plan.phases[j].duration + 0.1 - 1e-9;
+                            if on[i] != 0 || late {
+                                200.0
+                            } else {
+                                0.0
+                            }
+                        })
+                        .collect();
+                    assert_eq!(s.set_reals(&force_vrs, &forces), OK);
+                }
+                let t0 = std::time::Instant::now();
+                let status = s.do_step_at(t, 0.005);
+                times.push(t0.elapsed().as_secs_f64() * 1e6);
+                assert_eq!(status, OK);
+                qp_cycles += (s.get_ints(&[qp_vr]).1[0] == 1) as usize;
+                t += 0.005;
+            }
+        }
+        times.sort_by(f64::total_cmp);
+        let n = times.len();
+        let mean = times.iter().sum::<f64>() / n as f64;
+        let p99 = times[(0.99 * (n - 1) as f64).round() as usize];
+        println!(
+            "worst/{run}: {n} doSteps, mean {mean:.2} us, p99 {p99:.2} us, max {:.2} us, QP in {:.1} % of the cycles",
+            times[n - 1],
+            100.0 * qp_cycles as f64 / n as f64
+        );
+    }
+}
+
+criterion_group!(benches, timing, fmu, worst_case);
 criterion_main!(benches);
