@@ -211,7 +211,9 @@ fn worst_case(_: &mut Criterion) {
     let plan = Plan::default_plan();
     let end = plan.nominal_duration() + 2.0;
     let lands = |j: usize, i: usize| {
-        j + 1 < plan.phases.len() && plan.phases[j].contacts[i].is_none() && plan.phases[j + 1].contacts[i].is_some()
+        j + 1 < plan.phases.len()
+            && plan.phases[j].contacts[i].is_none()
+            && plan.phases[j + 1].contacts[i].is_some()
     };
     let force_vrs: Vec<u32> = Limb::ALL
         .iter()

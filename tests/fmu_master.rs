@@ -589,8 +589,8 @@ fn tunable_parameters_and_plan_change_online() {
     assert_eq!(a.get_string(vr("plan")), (OK, String::new()));
     step_both(&mut a, &mut b, 100);
     // An accepted tunable change is applied at once.
-    assert_eq!(a.set_real("shortTermPoles[2]", 0.9), OK);
-    assert_eq!(a.real("shortTermPoles[2]"), 0.9);
+    assert_eq!(a.set_real("shortTermPoles[2]", 0.95), OK);
+    assert_eq!(a.real("shortTermPoles[2]"), 0.95);
     // Replanning online with the default plan text itself.
     let text = std::fs::read_to_string(fmu.dir.join("resources/default_plan.toml")).unwrap();
     assert_eq!(b.set_string("plan", &text), OK, "{:?}", b.logs());

@@ -72,11 +72,19 @@ fn a_state_taken_in_a_qp_cycle_continues_bit_identically_in_a_fresh_instance() {
     let t = step_to_a_qp_cycle(&mut a, 5.0);
     let bytes = state_bytes(&mut a);
     let (want, qp) = run(&mut a, 600);
-    assert!(qp > 50, "the QP must keep running after the restore point: {qp} QP cycles");
+    assert!(
+        qp > 50,
+        "the QP must keep running after the restore point: {qp} QP cycles"
+    );
     let mut b = restored("b", &bytes, t);
     let (got, _) = run(&mut b, 600);
     for (k, (g, w)) in got.iter().zip(&want).enumerate() {
-        assert_eq!(g, w, "output differs {} s after the restore at {t} s", (k + 1) as f64 * H);
+        assert_eq!(
+            g,
+            w,
+            "output differs {} s after the restore at {t} s",
+            (k + 1) as f64 * H
+        );
     }
 }
 
@@ -98,7 +106,12 @@ fn child(state: &str, out: &str, t: f64) {
     let (got, _) = run(&mut s, 400);
     let mut f = std::fs::File::create(out).unwrap();
     for row in got {
-        writeln!(f, "{}", row.iter().map(|v| format!("{v:x}")).collect::<Vec<_>>().join(" ")).unwrap();
+        writeln!(
+            f,
+            "{}",
+            row.iter().map(|v| format!("{v:x}")).collect::<Vec<_>>().join(" ")
+        )
+        .unwrap();
     }
 }
 
@@ -135,11 +148,20 @@ fn a_state_restored_in_another_process_continues_bit_identically() {
     let text = std::fs::read_to_string(&out).unwrap();
     let got: Vec<Vec<u64>> = text
         .lines()
-        .map(|l| l.split(' ').map(|v| u64::from_str_radix(v, 16).unwrap()).collect())
+        .map(|l| {
+            l.split(' ')
+                .map(|v| u64::from_str_radix(v, 16).unwrap())
+                .collect()
+        })
         .collect();
     assert_eq!(got.len(), want.len());
     for (k, (g, w)) in got.iter().zip(&want).enumerate() {
-        assert_eq!(g, w, "output differs {} s after the restore in the other process", (k + 1) as f64 * H);
+        assert_eq!(
+            g,
+            w,
+            "output differs {} s after the restore in the other process",
+            (k + 1) as f64 * H
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -5,7 +5,6 @@
 //! whose contact began by its end is held, not extended, while the debounce confirms it.
 
 mod common;
-#[allow(dead_code)]
 mod fmu_support;
 use common::*;
 use fmu_support::{vr, Fmu, Slave, OK};
@@ -49,7 +48,10 @@ fn contacts_on_time_leave_the_plan_and_the_com_untouched() {
             (a.planned_zmp, b.planned_zmp),
             (a.feasible_zmp, b.feasible_zmp),
         ] {
-            assert!(x.iter().zip(y.iter()).all(|(p, q)| close(*p, *q)), "cycle {k}: {x:?} vs {y:?}");
+            assert!(
+                x.iter().zip(y.iter()).all(|(p, q)| close(*p, *q)),
+                "cycle {k}: {x:?} vs {y:?}"
+            );
         }
         assert!(close(a.long_term[0][0], b.long_term[0][0]) && close(a.long_term[1][1], b.long_term[1][1]));
         // Only the phase change itself waits for the debounce (one cycle with the default 2).
@@ -59,7 +61,10 @@ fn contacts_on_time_leave_the_plan_and_the_com_untouched() {
                 let (p, q) = (&a.limbs[i], &b.limbs[i]);
                 assert!(close((p.position - q.position).norm(), 0.0), "cycle {k} limb {i}");
                 assert!(close((p.ratio - q.ratio).norm(), 0.0), "cycle {k} limb {i}");
-                assert!(close((p.wrench.force - q.wrench.force).norm(), 0.0), "cycle {k} limb {i}");
+                assert!(
+                    close((p.wrench.force - q.wrench.force).norm(), 0.0),
+                    "cycle {k} limb {i}"
+                );
             }
         }
     }
@@ -86,7 +91,10 @@ fn through_the_fmu_the_first_landing_is_one_communication_step_late_and_the_rest
         .iter()
         .flat_map(|l| ["x", "y", "z"].map(|a| vr(&format!("{}.position.{a}", l.fmi_name()))))
         .collect();
-    let contact: Vec<u32> = Limb::ALL.iter().map(|l| vr(&format!("{}.inContact", l.fmi_name()))).collect();
+    let contact: Vec<u32> = Limb::ALL
+        .iter()
+        .map(|l| vr(&format!("{}.inContact", l.fmi_name())))
+        .collect();
     let force: Vec<u32> = Limb::ALL
         .iter()
         .map(|l| vr(&format!("{}.measured.force.z", l.fmi_name())))
@@ -110,21 +118,33 @@ fn through_the_fmu_the_first_landing_is_one_communication_step_late_and_the_rest
     // (it steps from the generator's outputs of t to its own of t + h): the first landing is
     // one step late, which delays the rest of the plan by that step; every later landing then
     // arrives on time for the delayed plan.
-    let first = shifts.iter().position(|&s| s != 0.0).expect("the first landing is late");
+    let first = shifts
+        .iter()
+        .position(|&s| s != 0.0)
+        .expect("the first landing is late");
     assert!(shifts[..first].iter().all(|&s| s == 0.0));
     for (k, s) in shifts[first..].iter().enumerate() {
-        assert!((s - 0.005).abs() < 1e-12, "{} s after the first landing: shift {s}", k as f64 * 0.005);
+        assert!(
+            (s - 0.005).abs() < 1e-12,
+            "{} s after the first landing: shift {s}",
+            k as f64 * 0.005
+        );
     }
     // (Before: +0.010 s per landing's detection delay, the CoM up to 4 mm away.)
     // Before the first landing the two runs are the same walk; after it, the same walk one
     // step later. (Before the fix: 10 ms per landing, the CoM up to 4 mm away.)
     let dist = |a: &[f64; 3], b: &[f64; 3]| (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f64::max);
-    let before = (0..first).map(|k| dist(&com_on[k], &com_off[k])).fold(0.0, f64::max);
+    let before = (0..first)
+        .map(|k| dist(&com_on[k], &com_off[k]))
+        .fold(0.0, f64::max);
     assert!(before <= 1e-12, "{before}");
     let delayed = (first + 400..com_on.len())
         .map(|k| dist(&com_on[k], &com_off[k - 1]))
         .fold(0.0, f64::max);
     println!("CoM: {delayed} m from the run without sensing delayed by one step");
 
-    assert!(delayed < 1e-4, "CoM {delayed} m from the delayed run without sensing");
+    assert!(
+        delayed < 1e-4,
+        "CoM {delayed} m from the delayed run without sensing"
+    );
 }

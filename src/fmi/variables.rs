@@ -1127,8 +1127,14 @@ mod tests {
             let mut p = base;
             match v.binding {
                 Binding::RealParam(slot) => {
-                    let x = slot(&mut p, v.at);
-                    *x = if *x == 0.0 { 0.5 } else { *x * 0.5 };
+                    // The first of a few changes the core's ranges accept.
+                    let x0 = *slot(&mut p, v.at);
+                    for k in [0.5, 0.9, 0.99] {
+                        *slot(&mut p, v.at) = if x0 == 0.0 { k } else { x0 * k };
+                        if p.to_params().is_ok() {
+                            break;
+                        }
+                    }
                 }
                 Binding::IntegerParam(slot) => *slot(&mut p, v.at) += 1,
                 Binding::StepSwitch(_) | Binding::Plan => {

@@ -228,6 +228,7 @@ impl ContactTiming {
             height,
             t,
             height_offset,
+            params,
         };
         while self.current + 1 < landing_ctx.schedule.len() {
             let j = self.current;
@@ -335,6 +336,7 @@ struct Landing<'a> {
     height: &'a mut HeightOffset,
     t: f64,
     height_offset: f64,
+    params: &'a Params,
 }
 
 impl Landing<'_> {
@@ -342,19 +344,27 @@ impl Landing<'_> {
     /// normal) to where they landed, and the CoM height of the next step is corrected by the
     /// ratio-weighted average landing height error (§III-C). Returns true if anything moved.
     fn finish(&mut self, contact: &mut ContactState, j: usize, landing: &[bool; LIMB_COUNT]) -> bool {
-        let plan = &mut self.schedule.plan;
         let mut moved = false;
         for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
-            let Some(c) = &plan.phases[j + 1].contacts[i] else {
+            let Some(c) = &self.schedule.plan.phases[j + 1].contacts[i] else {
                 continue;
             };
-            let err = (contact.landing_pos[i] - c.position)
-                .dot(&c.normal)
+            let (position, normal) = (c.position, c.normal);
+            let mut err = (contact.landing_pos[i] - position)
+                .dot(&normal)
                 .clamp(-MAX_LANDING_CORRECTION, MAX_LANDING_CORRECTION);
-            contact.height_error[i] = err * c.normal.z;
+            // A contact raised so high that a pendulum of eq. 18 gets too short is raised only
+            // as far as the plan allows.
+            if err * normal.z > 0.0 {
+                let up = self
+                    .schedule
+                    .raise(self.params, i, j + 1, self.height_offset, err * normal.z);
+                err = up / normal.z;
+            }
+            contact.height_error[i] = err * normal.z;
             if err.abs() > 1e-12 {
-                let delta = c.normal * err;
-                for p in plan.phases[j + 1..].iter_mut() {
+                let delta = normal * err;
+                for p in self.schedule.plan.phases[j + 1..].iter_mut() {
                     match &mut p.contacts[i] {
                         Some(c) => c.position += delta,
                         None => break,
@@ -364,7 +374,7 @@ impl Landing<'_> {
             }
         }
         if moved {
-            let next = &plan.phases[j + 1];
+            let next = &self.schedule.plan.phases[j + 1];
             let target: f64 = (0..LIMB_COUNT)
                 .filter_map(|i| {
                     next.contacts[i]

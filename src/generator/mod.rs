@@ -63,7 +63,7 @@ use long_term::{LongTermState, NodeDynamics};
 use modification::Modifications;
 use output::{ComMotion, OutputParts};
 use params::{ParamError, Params};
-use pendulum::{dyn_err, node_dynamics};
+use pendulum::{check_sigma, dyn_err, node_dynamics};
 use plan::Plan;
 use schedule::Schedule;
 use short_term::ShortTermAxis;
@@ -118,6 +118,7 @@ impl Generator {
         plan.validate()?;
         plan.check_slopes(params.friction, 0)?;
         let schedule = Schedule::new(plan, 0.0, &params)?;
+        check_sigma(&params, &schedule.dynamics)?;
         let mut hint = 0;
         let s0 = schedule.sample(0.0, &mut hint);
         let d0 = node_dynamics(&params, &s0).map_err(|m| dyn_err(&schedule.plan, 0, 0.0, m))?;
@@ -162,6 +163,7 @@ impl Generator {
             current,
             &mut self.schedule,
             &mut self.height,
+            &self.params,
         );
         // §III-C: debounced contact detection, then the contact-timing adjustment.
         let limb_pos = self.limbs.positions();
@@ -257,7 +259,8 @@ impl Generator {
     /// the plan's lowest pendulum (eq. 18) exactly `min_pendulum_height` tall, up to
     /// [`input::MAX_HEIGHT_OFFSET`].
     pub fn com_height_offset_range(&self) -> (f64, f64) {
-        let lo = (self.params.min_pendulum_height - self.schedule.lowest_pendulum).min(0.0);
+        let room = self.schedule.dynamics.lowest_pendulum - self.schedule.raised;
+        let lo = (self.params.min_pendulum_height - room).min(0.0);
         (lo, input::MAX_HEIGHT_OFFSET)
     }
 
@@ -322,6 +325,7 @@ impl Generator {
     pub fn set_params(&mut self, params: Params) -> Result<(), ParamError> {
         self.params.validate_change(&params)?;
         let sigma_changed = params.sigma != self.params.sigma;
+        check_sigma(&params, &self.schedule.dynamics)?;
         if params.friction < self.params.friction
             && self
                 .schedule
@@ -362,6 +366,7 @@ impl Generator {
         plan.check_slopes(self.params.friction, 0)?;
         let t = self.time();
         let schedule = Schedule::new(plan, t, &self.params)?;
+        check_sigma(&self.params, &schedule.dynamics)?;
         let z_new = height::height_at(&schedule.plan, &schedule.timeline, 0.0);
         let (z, dz) = (self.output.com.z, self.output.com_vel.z);
         self.schedule = schedule;

@@ -6,6 +6,7 @@
 use super::height_offset::{HeightOffset, HEIGHT_BLEND_TIME};
 use super::input::Modification;
 use super::limb::LIMB_COUNT;
+use super::params::Params;
 use super::schedule::Schedule;
 use nalgebra::Vector3;
 
@@ -27,6 +28,7 @@ impl Modifications {
         current: usize,
         schedule: &mut Schedule,
         height: &mut HeightOffset,
+        params: &Params,
     ) -> (bool, bool) {
         let (offset, clamped) = m.clamped_landing_offset();
         let m = &Modification {
@@ -45,6 +47,9 @@ impl Modifications {
             if let Some(jl) = (j..schedule.len()).find(|&k| schedule.landing_limbs(k).iter().any(|&l| l)) {
                 let landing = schedule.landing_limbs(jl);
                 for i in (0..LIMB_COUNT).filter(|&i| landing[i]) {
+                    // Never so high that a pendulum of eq. 18 gets too short.
+                    let mut d_land = d_land;
+                    d_land.z = schedule.raise(params, i, jl + 1, m.com_height_offset, d_land.z);
                     for p in schedule.plan.phases[jl + 1..].iter_mut() {
                         match &mut p.contacts[i] {
                             Some(c) => c.position += d_land,

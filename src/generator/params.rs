@@ -54,7 +54,8 @@ pub struct Params {
     pub dt: f64,
     /// Preview steps F (window P = −F … F, preview time T_p = F·ΔT). Default 320 (1.6 s). Fixed.
     pub preview_steps: usize,
-    /// Closed-loop eigenvalues of the short-term tracking (eq. 26), each in (−1, 1).
+    /// Closed-loop eigenvalues of the short-term tracking (eq. 26), each in [0, 1), the two
+    /// larger ones at least exp(−ΔT / 0.05 s) (a tracking time constant of at least 50 ms).
     /// Default (0.015, 0.985, 0.985). Tunable.
     pub short_term_poles: [f64; 3],
     /// The moment term σ = (σ_x, σ_y) of eq. 14-16 \[N·m\], constant: σ = −L̇ + the moments of
@@ -99,6 +100,9 @@ impl Default for Params {
 }
 
 const CONTACT_DEBOUNCE_RANGE: &str = "must be in 0..=1000 cycles";
+
+/// Shortest time constant −ΔT/ln λ of the two slower short-term poles (eq. 26) \[s\].
+pub const MIN_TRACKING_TIME_CONSTANT: f64 = 0.05;
 
 /// Largest shift of the representative point by σ (eq. 16-17) \[m\]: |σ| ≤ this × m·g.
 pub const MAX_SIGMA_SHIFT: f64 = 0.5;
@@ -175,7 +179,8 @@ impl Params {
     }
 
     /// Check every parameter (at initialization). The ranges (README, parameter table):
-    /// mass [1, 1000] kg, gravity [1, 30] m/s², ΔT (0, 0.1] s, F 2..=100000, poles |λ| < 1,
+    /// mass [1, 1000] kg, gravity [1, 30] m/s², ΔT (0, 0.1] s, F 2..=100000, poles in [0, 1)
+    /// with the two larger ones at least exp(−ΔT / 0.05 s),
     /// |σ| ≤ 0.5 m·m·g, min pendulum height [0.01, 1] m, contact threshold (0, m·g] N,
     /// debounce 0..=1000 cycles, timing margin [0, 2] s, landing speed [0.01, 2] m/s,
     /// friction [0.05, 2].
@@ -209,9 +214,30 @@ impl Params {
             check(
                 NAMES[i],
                 p,
-                p.abs() < 1.0,
-                "must be inside the unit circle (|λ| < 1)",
+                (0.0..1.0).contains(&p),
+                "must be in [0, 1): inside the unit circle, and not negative (a negative pole alternates its sign every cycle, which turns a change of the long-term trajectory into a ZMP oscillating at the control rate)",
             )?;
+        }
+        // The two slower poles set how fast the short-term trajectory converges to the
+        // long-term one (eq. 26): faster than 50 ms turns every change of the long-term
+        // trajectory into a ZMP jump far outside any support.
+        let mut sorted = self.short_term_poles;
+        sorted.sort_by(f64::total_cmp);
+        let slowest = [sorted[1], sorted[2]];
+        let fastest_allowed = (-self.dt / MIN_TRACKING_TIME_CONSTANT).exp();
+        for (k, &p) in slowest.iter().enumerate() {
+            if p < fastest_allowed {
+                let i = self
+                    .short_term_poles
+                    .iter()
+                    .position(|&x| x.to_bits() == p.to_bits())
+                    .unwrap_or(k + 1);
+                return Err(ParamError::OutOfRange {
+                    field: ["short_term_poles[0]", "short_term_poles[1]", "short_term_poles[2]"][i],
+                    value: p,
+                    message: "the two larger poles must be at least exp(−dt / 0.05 s): a tracking time constant −dt/ln λ of at least 50 ms (the paper's 0.985 at 5 ms is 0.33 s)",
+                });
+            }
         }
         // σ shifts the representative point by σ/(m(g + z̈)) (eq. 16-17): at most 0.5 m.
         let sigma_max = MAX_SIGMA_SHIFT * self.mass * self.gravity;

@@ -6,7 +6,7 @@ use super::error::GeneratorError;
 use super::height::Segment;
 use super::limb::LIMB_COUNT;
 use super::long_term::NodeDynamics;
-use super::params::Params;
+use super::params::{ParamError, Params, MAX_SIGMA_SHIFT};
 use super::plan::Plan;
 use super::ratio;
 use super::sampler::PlanSample;
@@ -107,21 +107,55 @@ pub(super) fn dyn_err(plan: &Plan, phase: usize, time: f64, message: String) -> 
 /// (an upper bound of ω² on the piece). Every candidate instant is evaluated with the same
 /// functions the window samples with.
 ///
-/// Returns the lowest pendulum height of the plan \[m\] (what bounds a negative online
-/// CoM-height offset).
-pub(super) fn check_dynamics(params: &Params, plan: &Plan, tl: &Timeline) -> Result<f64, GeneratorError> {
-    let mut lowest = f64::INFINITY;
+/// Returns the plan's lowest pendulum height and smallest g + z̈ (what bounds a negative
+/// online CoM-height offset and σ).
+pub(super) fn check_dynamics(
+    params: &Params,
+    plan: &Plan,
+    tl: &Timeline,
+) -> Result<PlanDynamics, GeneratorError> {
+    let mut out = PlanDynamics {
+        lowest_pendulum: f64::INFINITY,
+        min_gz: f64::INFINITY,
+    };
     for j in 0..plan.phases.len().min(tl.len()) {
-        let h = check_phase(params, plan, tl, j).map_err(|(t, m)| dyn_err(plan, j, t, m))?;
-        lowest = lowest.min(h);
+        let d = check_phase(params, plan, tl, j).map_err(|(t, m)| dyn_err(plan, j, t, m))?;
+        out.lowest_pendulum = out.lowest_pendulum.min(d.lowest_pendulum);
+        out.min_gz = out.min_gz.min(d.min_gz);
     }
-    Ok(lowest)
+    Ok(out)
 }
 
-/// The check of [`check_dynamics`] on phase `j`: its lowest pendulum height, or
-/// `Err((plan time, message))`.
-fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<f64, (f64, String)> {
+/// Extremes of the pendulum of eq. 18 over a plan or a phase.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub(super) struct PlanDynamics {
+    /// Lowest pendulum height z_G − Σ α p_z (either axis) \[m\].
+    pub lowest_pendulum: f64,
+    /// Smallest g + z̈_G \[m/s²\].
+    pub min_gz: f64,
+}
+
+/// How much higher the contacts of phases `from..` in which limb `i` stays in contact may
+/// move before a pendulum of eq. 18 gets shorter than `min_pendulum_height` \[m\] (0 when one
+/// already is).
+pub(super) fn headroom(params: &Params, plan: &Plan, tl: &Timeline, i: usize, from: usize) -> f64 {
+    let mut room = f64::INFINITY;
+    for j in from..plan.phases.len().min(tl.len()) {
+        if plan.phases[j].contacts[i].is_none() {
+            break;
+        }
+        room = room.min(match check_phase(params, plan, tl, j) {
+            Ok(d) => d.lowest_pendulum - params.min_pendulum_height,
+            Err(_) => 0.0,
+        });
+    }
+    room.max(0.0)
+}
+
+/// The check of [`check_dynamics`] on phase `j`: its extremes, or `Err((plan time, message))`.
+fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<PlanDynamics, (f64, String)> {
     let mut lowest = f64::INFINITY;
+    let mut min_gz = f64::INFINITY;
     let (start, end) = (tl.start(j), tl.end(j));
     let seg = Segment::in_phase(plan, tl, j);
     let pieces: &[(f64, f64)] = if ratio::is_transfer_phase(plan, j) {
@@ -153,6 +187,7 @@ fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<
             }
         }
         let gz_max = ga.max(gb);
+        min_gz = min_gz.min(ga.min(gb));
         for axis in 0..2 {
             // Σ α p_z of the axis at phase time τ ∈ [0, 1].
             let support = |tau: f64| -> f64 {
@@ -205,7 +240,10 @@ fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<
             }
         }
     }
-    Ok(lowest)
+    Ok(PlanDynamics {
+        lowest_pendulum: lowest,
+        min_gz,
+    })
 }
 
 /// Interior instants of the piece [ta, tb] where h' = 0, for h = z_G − (P_a + ΔP·s(τ_p)),
@@ -243,4 +281,21 @@ fn critical_times(seg: &Segment, ta: f64, tb: f64, dp: f64) -> [f64; 2] {
         out[1] = inside(c / q);
     }
     out
+}
+
+/// σ within its range for this plan: the shift of the representative point by σ (eq. 16-17),
+/// σ/(m(g + z̈)), at most [`MAX_SIGMA_SHIFT`] over the plan (its smallest g + z̈).
+pub(super) fn check_sigma(params: &Params, d: &PlanDynamics) -> Result<(), ParamError> {
+    let limit = MAX_SIGMA_SHIFT * params.mass * d.min_gz;
+    for (i, field) in ["sigma[0]", "sigma[1]"].into_iter().enumerate() {
+        if !(params.sigma[i].abs() <= limit) {
+            return Err(ParamError::OutOfRange {
+                field,
+                value: params.sigma[i],
+                message: "would shift the representative point by more than 0.5 m somewhere in the plan: \
+                          |σ| <= 0.5 m × mass × the plan's smallest g + z̈ (eq. 16-17)",
+            });
+        }
+    }
+    Ok(())
 }

@@ -6,7 +6,7 @@
 use super::error::GeneratorError;
 use super::limb::LIMB_COUNT;
 use super::params::Params;
-use super::pendulum::check_dynamics;
+use super::pendulum::{check_dynamics, headroom, PlanDynamics};
 use super::plan::Plan;
 use super::sampler::{self, PlanSample};
 use super::timeline::Timeline;
@@ -21,8 +21,12 @@ pub(super) struct Schedule {
     pub plan: Plan,
     pub timeline: Timeline,
     pub origin: f64,
-    /// The lowest pendulum height z_G − Σ α p_z of the plan as loaded (eq. 18) \[m\].
-    pub lowest_pendulum: f64,
+    /// The lowest pendulum height z_G − Σ α p_z and the smallest g + z̈ of the plan as
+    /// loaded (eq. 18).
+    pub dynamics: PlanDynamics,
+    /// The largest upward move of a contact (landing correction or landing offset) since the
+    /// plan was loaded \[m\]: it uses up the pendulum headroom the CoM-height offset may use.
+    pub raised: f64,
 }
 
 impl Schedule {
@@ -30,12 +34,13 @@ impl Schedule {
     /// dynamics check of eq. 18 (its error names the phase and instant).
     pub fn new(plan: Plan, origin: f64, params: &Params) -> Result<Schedule, GeneratorError> {
         let timeline = Timeline::nominal(&plan);
-        let lowest_pendulum = check_dynamics(params, &plan, &timeline)?;
+        let dynamics = check_dynamics(params, &plan, &timeline)?;
         Ok(Schedule {
             plan,
             timeline,
             origin,
-            lowest_pendulum,
+            dynamics,
+            raised: 0.0,
         })
     }
 
@@ -67,6 +72,19 @@ impl Schedule {
     /// The plan sampled at absolute time `t` as part of phase `j`.
     pub fn sample_in_phase(&self, j: usize, t: f64) -> PlanSample {
         sampler::sample_in_phase(&self.plan, &self.timeline, j, t - self.origin)
+    }
+
+    /// How much higher limb `i`'s contact from phase `from` on may move before a pendulum
+    /// of eq. 18 gets shorter than `min_pendulum_height` with a CoM-height offset of
+    /// `height_offset` \[m\]; records the move `wanted` (limited to that) as a raise.
+    pub fn raise(&mut self, params: &Params, i: usize, from: usize, height_offset: f64, wanted: f64) -> f64 {
+        if !(wanted > 0.0) {
+            return wanted;
+        }
+        let room = (headroom(params, &self.plan, &self.timeline, i, from) + height_offset.min(0.0)).max(0.0);
+        let d = wanted.min(room);
+        self.raised = self.raised.max(d);
+        d
     }
 
     /// Absolute (min, nominal, max) end times of phase `j` for the timing adjustment, with

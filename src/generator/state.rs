@@ -12,7 +12,7 @@ use super::long_term::{LongTerm, LongTermState};
 use super::modification::Modifications;
 use super::output::Output;
 use super::params::Params;
-use super::pendulum::PlanPart;
+use super::pendulum::{PlanDynamics, PlanPart};
 use super::plan::Plan;
 use super::schedule::Schedule;
 use super::short_term::ShortTermAxis;
@@ -28,7 +28,8 @@ struct WireRef<'a> {
     plan: &'a Plan,
     timeline: &'a Timeline,
     origin: f64,
-    lowest_pendulum: f64,
+    dynamics: &'a PlanDynamics,
+    raised: f64,
     long: &'a LongTerm,
     parts: &'a Vec<PlanPart>,
     short: &'a [ShortTermAxis; 2],
@@ -55,7 +56,8 @@ struct Wire {
     plan: Plan,
     timeline: Timeline,
     origin: f64,
-    lowest_pendulum: f64,
+    dynamics: PlanDynamics,
+    raised: f64,
     long: LongTerm,
     parts: Vec<PlanPart>,
     short: [ShortTermAxis; 2],
@@ -83,7 +85,8 @@ impl Serialize for Generator {
             plan: &self.schedule.plan,
             timeline: &self.schedule.timeline,
             origin: self.schedule.origin,
-            lowest_pendulum: self.schedule.lowest_pendulum,
+            dynamics: &self.schedule.dynamics,
+            raised: self.schedule.raised,
             long: &self.window.long,
             parts: &self.window.parts,
             short: &self.short,
@@ -116,7 +119,8 @@ impl<'de> Deserialize<'de> for Generator {
                 plan: w.plan,
                 timeline: w.timeline,
                 origin: w.origin,
-                lowest_pendulum: w.lowest_pendulum,
+                dynamics: w.dynamics,
+                raised: w.raised,
             },
             window: Window {
                 long: w.long,
