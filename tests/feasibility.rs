@@ -8,7 +8,8 @@ use multicontact_com::fmi::qp_status_code;
 use multicontact_com::generator::limb::{Limb, LIMB_COUNT};
 use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::Plan;
-use multicontact_com::generator::Output;
+use multicontact_com::generator::{Generator, Output, StepInput};
+use multicontact_com::QpStatus;
 use nalgebra::{Vector2, Vector3};
 
 /// Convex hull (counter-clockwise) by Andrew's monotone chain.
@@ -185,5 +186,72 @@ fn qp_runs_rarely_on_the_default_plan() {
         solved * 10 < s.out.len(),
         "QP in {solved} of {} cycles",
         s.out.len()
+    );
+}
+
+/// The two ZMPs the generator reports are the same point when the contacts are coplanar (or
+/// when α_x = α_z, α_y = α_z): `zmp` is eq. 16's representative point, with the pendulum
+/// height of each axis, and `feasibleZmp` the centre of pressure of the realised total
+/// wrench on the plane z = Σ α_z p_z. Otherwise they differ, by exactly
+/// p̈ (Σ α_z p_z − Σ α_a p_z)/(g + z̈) on axis a when no QP was needed (README).
+#[test]
+fn zmp_and_feasible_zmp_agree_on_coplanar_contacts_and_differ_as_documented_otherwise() {
+    use common::PlanText;
+    let walk = |zr: f64, ratio_l: &str, ratio_r: &str| {
+        let mut p = PlanText::new(0.8);
+        p.phase(1.0)
+            .contact("left_foot", [0.0, 0.1, 0.0], ratio_l)
+            .contact("right_foot", [0.05, -0.1, zr], ratio_r);
+        p.phase(1.0)
+            .field("min", 0.5)
+            .contact("left_foot", [0.0, 0.1, 0.0], 1.0);
+        p.phase(2.0)
+            .contact("left_foot", [0.0, 0.1, 0.0], 0.5)
+            .contact("right_foot", [0.2, -0.1, zr], 0.5);
+        let mut g = Generator::new(Params::default(), p.plan()).unwrap();
+        let mut out = Vec::new();
+        while g.time() < 0.9 {
+            out.push(*g.step(&StepInput::default()).unwrap());
+        }
+        out
+    };
+    // Coplanar: the same point whenever the α-split was realisable.
+    let flat = walk(0.0, "[0.3, 0.6, 0.5]", "[0.7, 0.4, 0.5]");
+    let mut compared = 0;
+    for o in flat.iter().filter(|o| o.qp_status == QpStatus::NotNeeded) {
+        assert!(
+            (o.zmp.xy() - o.feasible_zmp.xy()).norm() < 1e-9,
+            "t = {}: {:?} vs {:?}",
+            o.time,
+            o.zmp,
+            o.feasible_zmp
+        );
+        compared += 1;
+    }
+    assert!(compared > 150);
+    // The right foot 10 cm up, α_x ≠ α_z: the documented difference, to rounding.
+    let step = walk(0.1, "[0.3, 0.6, 0.5]", "[0.7, 0.4, 0.5]");
+    let (mut compared, mut largest) = (0, 0.0f64);
+    for o in step.iter().filter(|o| o.qp_status == QpStatus::NotNeeded) {
+        let pz = |a: usize| {
+            (0..4)
+                .map(|i| o.limbs[i].ratio[a] * o.limbs[i].position.z)
+                .sum::<f64>()
+        };
+        for a in 0..2 {
+            let want = o.com_acc[a] * (pz(2) - pz(a)) / (9.8 + o.com_acc.z);
+            let got = o.feasible_zmp[a] - o.zmp[a];
+            assert!(
+                (got - want).abs() < 1e-9,
+                "t = {} axis {a}: {got} vs {want}",
+                o.time
+            );
+            largest = largest.max(got.abs());
+        }
+        compared += 1;
+    }
+    assert!(
+        compared > 150 && largest > 1e-4,
+        "{compared} cycles, largest difference {largest}"
     );
 }

@@ -105,13 +105,18 @@ fn fig8b_early_contact_shortens_single_support_and_accelerates_the_com() {
         max_dv(&s.out)
     );
     // Right after each early contact the generated ZMP moves away from the planned one
-    // against the CoM velocity, which accelerates the CoM (Fig. 8(b)).
+    // against the CoM velocity, which accelerates the CoM (Fig. 8(b)): by more than 10 cm
+    // beyond what the on-time walk shows at the same instant of its step (measured: 13-16 cm;
+    // the closing step, which only brings the feet together, 1.5 cm).
     for j in SS {
         let t_land = start(&s.out, j + 1);
         let dev = mean_deviation(&s.out, t_land, t_land + 0.1);
+        let t_on = start(&nom, j) + 0.6;
+        let dev_on = mean_deviation(&nom, t_on, t_on + 0.1);
+        let bound = if j == SS[6] { -0.01 } else { -0.10 };
         assert!(
-            dev < -1e-4,
-            "phase {j}: generated − planned ZMP along v = {dev} (expected < 0)"
+            dev - dev_on < bound,
+            "phase {j}: generated − planned ZMP along v = {dev} (on time {dev_on}; expected {bound} beyond)"
         );
     }
     // The walk still ends at its goal (the early landings were 4 cm high: compare x, y).
@@ -152,9 +157,12 @@ fn fig8c_late_contact_extends_single_support_one_cycle_at_a_time() {
     for j in SS[..6].iter().copied() {
         let t_nom_end = start(&s.out, j) + 0.8;
         let dev = mean_deviation(&s.out, t_nom_end, t_nom_end + 0.2);
+        // Against the on-time walk at the same instant of its step (measured: 10.7 cm vs 0.2 mm).
+        let t_on = start(&nom, j) + 0.8;
+        let dev_on = mean_deviation(&nom, t_on, t_on + 0.2);
         assert!(
-            dev > 1e-4,
-            "phase {j}: generated − planned ZMP along v = {dev} (expected > 0)"
+            dev - dev_on > 0.09,
+            "phase {j}: generated − planned ZMP along v = {dev} (on time {dev_on}; expected 9 cm beyond)"
         );
     }
     assert_eq!(s.out.last().unwrap().missed_contacts, 0);

@@ -277,3 +277,28 @@ fn sigma_shifts_the_representative_point_as_eq_17() {
         );
     }
 }
+
+#[test]
+fn start_transient_is_bounded_from_t_0() {
+    // From rest at t = 0 the generated ZMP first moves away from the planned one (a
+    // counter-movement toward the first weight shift, measured 13.5 mm at 0.01 s) and
+    // returns to it over the first half second.
+    let (out, _) = run(Plan::default_plan(), 2.0);
+    let early: Vec<(f64, f64)> = out
+        .iter()
+        .filter(|o| o.time < 0.5)
+        .map(|o| (o.time, (o.zmp.xy() - o.planned_zmp.xy()).norm()))
+        .collect();
+    let (t_worst, worst) = early
+        .iter()
+        .copied()
+        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    println!("start transient: |ZMP - planned| at most {worst:.4} m at t = {t_worst:.3} s");
+    assert!(worst < 0.015, "start transient {worst} m at t = {t_worst} s");
+    let late = early
+        .iter()
+        .filter(|(t, _)| *t >= 0.4)
+        .map(|e| e.1)
+        .fold(0.0, f64::max);
+    assert!(late < 0.005, "still {late} m after 0.4 s");
+}
