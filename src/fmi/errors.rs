@@ -14,7 +14,7 @@ pub fn param_error(table: &Table, e: &ParamError) -> String {
             field,
             value,
             message,
-        } => format!("parameter `{}` = {value}: {message}", name(field)),
+        } => format!("parameter `{}` = {value:?}: {message}", name(field)),
         ParamError::PreviewTime {
             field,
             value,
@@ -22,12 +22,12 @@ pub fn param_error(table: &Table, e: &ParamError) -> String {
             periods,
             message,
         } => format!(
-            "parameter `{}` = {value} s ({periods} control periods of `{}` = {dt} s): {message}",
+            "parameter `{}` = {value:?} s ({periods:?} control periods of `{}` = {dt:?} s): {message}",
             name(field),
             name("dt")
         ),
         ParamError::Fixed { field, old, new } => format!(
-            "parameter `{}` is fixed after initialization (was {old}, got {new})",
+            "parameter `{}` is fixed after initialization (was {old:?}, got {new:?})",
             name(field)
         ),
     }
@@ -55,7 +55,7 @@ pub fn step_refused(table: &Table, e: &StepError) -> String {
         other => return format!("control cycle refused: {other}; the step was not done"),
     };
     format!(
-        "input `{}` = {value} is not finite; the step was not done",
+        "input `{}` = {value:?} is not finite; the step was not done",
         table.fmi_name_of_core_field(&field)
     )
 }

@@ -5,7 +5,7 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParamError {
     /// A parameter is NaN, infinite or outside its range.
-    #[error("parameter `{field}` = {value}: {message}")]
+    #[error("parameter `{field}` = {value:?}: {message}")]
     OutOfRange {
         /// Field name as in [`Params`].
         field: &'static str,
@@ -17,7 +17,7 @@ pub enum ParamError {
     /// A preview time T_p that is not a whole number F of control periods ΔT in
     /// 2..=100000 ([`Params::preview_steps_for`]).
     #[error(
-        "preview time {value} s for parameter `{field}` ({periods} control periods of `dt` = {dt} s): {message}"
+        "preview time {value:?} s for parameter `{field}` ({periods:?} control periods of `dt` = {dt:?} s): {message}"
     )]
     PreviewTime {
         /// Field name (`preview_steps`).
@@ -32,7 +32,7 @@ pub enum ParamError {
         message: &'static str,
     },
     /// A fixed parameter was changed during a run.
-    #[error("parameter `{field}` is fixed after initialization (was {old}, got {new})")]
+    #[error("parameter `{field}` is fixed after initialization (was {old:?}, got {new:?})")]
     Fixed {
         /// Field name.
         field: &'static str,

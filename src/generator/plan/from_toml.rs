@@ -256,7 +256,7 @@ fn convert(index: &LineIndex, raw: RawPlan) -> Result<(Plan, Lines), PlanError> 
             if !v.is_finite() || !(0.0..=MAX_DEFAULT_MARGIN).contains(&v) {
                 return Err(Field::DefaultMargin.error(
                     lines.default_margin,
-                    format!("default margin must be finite, >= 0 and <= {MAX_DEFAULT_MARGIN} s, got {v}"),
+                    format!("default margin must be finite, >= 0 and <= {MAX_DEFAULT_MARGIN} s, got {v:?}"),
                 ));
             }
             v
@@ -302,7 +302,7 @@ fn convert(index: &LineIndex, raw: RawPlan) -> Result<(Plan, Lines), PlanError> 
                         pl.min,
                         format!(
                             "no `min` given and the derived minimum duration - default_margin \
-                             = {duration} - {margin} = {derived:.6} s is not > 0; give `min` \
+                             = {duration:?} - {margin:?} = {derived:.6} s is not > 0; give `min` \
                              explicitly or lower `default_margin`"
                         ),
                     ));

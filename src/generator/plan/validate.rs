@@ -73,14 +73,14 @@ impl Plan {
         if !z0.is_finite() || z0 <= 0.0 || z0 > MAX_VERTICAL_POSITION {
             return fail(
                 Field::InitialComHeight,
-                format!("CoM height must be finite, > 0 and <= {MAX_VERTICAL_POSITION} m, got {z0}"),
+                format!("CoM height must be finite, > 0 and <= {MAX_VERTICAL_POSITION} m, got {z0:?}"),
             );
         }
         let h = self.step_height;
         if !h.is_finite() || !(0.0..=MAX_SWING_HEIGHT).contains(&h) {
             return fail(
                 Field::StepHeight,
-                format!("step height must be finite, >= 0 and <= {MAX_SWING_HEIGHT} m, got {h}"),
+                format!("step height must be finite, >= 0 and <= {MAX_SWING_HEIGHT} m, got {h:?}"),
             );
         }
         if self.phases.is_empty() {
@@ -148,19 +148,19 @@ fn validate_phase(j: usize, phase: &Phase, fail: &Fail<'_>) -> Result<(), PlanEr
     if !d.is_finite() || d <= 0.0 || d > MAX_PHASE_DURATION {
         return fail(
             Field::Duration(j),
-            format!("duration must be finite, > 0 and <= {MAX_PHASE_DURATION} s, got {d}"),
+            format!("duration must be finite, > 0 and <= {MAX_PHASE_DURATION} s, got {d:?}"),
         );
     }
     if !lo.is_finite() || lo <= 0.0 {
         return fail(
             Field::Min(j),
-            format!("minimum duration must be finite and > 0 s, got {lo}"),
+            format!("minimum duration must be finite and > 0 s, got {lo:?}"),
         );
     }
     if !hi.is_finite() || hi > MAX_PHASE_DURATION {
         return fail(
             Field::Max(j),
-            format!("maximum duration must be finite and at most {MAX_PHASE_DURATION} s, got {hi}"),
+            format!("maximum duration must be finite and at most {MAX_PHASE_DURATION} s, got {hi:?}"),
         );
     }
     if lo > d {
@@ -179,7 +179,9 @@ fn validate_phase(j: usize, phase: &Phase, fail: &Fail<'_>) -> Result<(), PlanEr
         if !z.is_finite() || z <= 0.0 || z > MAX_VERTICAL_POSITION {
             return fail(
                 Field::ComHeight(j),
-                format!("CoM height waypoint must be finite, > 0 and <= {MAX_VERTICAL_POSITION} m, got {z}"),
+                format!(
+                    "CoM height waypoint must be finite, > 0 and <= {MAX_VERTICAL_POSITION} m, got {z:?}"
+                ),
             );
         }
     }
@@ -308,14 +310,14 @@ fn validate_contact(j: usize, limb: Limb, c: &Contact, fail: &Fail<'_>) -> Resul
         if !a.is_finite() {
             return fail(
                 f(ContactField::Ratio),
-                format!("force distribution ratio α_{} must be finite, got {a}", name),
+                format!("force distribution ratio α_{} must be finite, got {a:?}", name),
             );
         }
         if !(0.0..=1.0).contains(&a) {
             return fail(
                 f(ContactField::Ratio),
                 format!(
-                    "force distribution ratio α_{} = {a} is outside [0, 1] (eq. 12)",
+                    "force distribution ratio α_{} = {a:?} is outside [0, 1] (eq. 12)",
                     name
                 ),
             );

@@ -175,6 +175,15 @@ impl<'a> Instance<'a> {
         })
     }
 
+    /// `fmi2SetupExperiment(start)` with a tolerance and no stop time; sets [`Instance::time`].
+    pub fn setup_experiment_with_tolerance(&mut self, tolerance: f64, start: f64) -> fmi2Status {
+        self.time = start;
+        self.note(unsafe {
+            self.api()
+                .fmi2SetupExperiment(self.c, 1, tolerance, start, 0, 0.0)
+        })
+    }
+
     /// `fmi2EnterInitializationMode`.
     pub fn enter_init(&self) -> fmi2Status {
         self.note(unsafe { self.api().fmi2EnterInitializationMode(self.c) })
