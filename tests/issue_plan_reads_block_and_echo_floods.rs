@@ -18,7 +18,7 @@ fn configured(name: &str) -> Slave {
 /// Setting `plan` to `value` and leaving initialization is refused with a message
 /// containing every needle, within a bounded time, and the log stays small.
 fn refused(value: &str, needles: &[&str]) {
-    let mut s = configured("plan");
+    let s = configured("plan");
     assert_eq!(s.set_string("plan", value), OK);
     assert_eq!(s.exit_init(), ERROR);
     let msg = s.take_error().expect("logged");
@@ -69,7 +69,7 @@ fn a_device_and_an_oversized_file_are_refused() {
 #[test]
 fn a_huge_value_is_echoed_with_its_length_only() {
     let path = format!("/nonexistent/{}", "x".repeat(10 << 20));
-    let mut s = configured("huge");
+    let s = configured("huge");
     assert_eq!(s.set_string("plan", &path), OK);
     assert_eq!(s.exit_init(), ERROR);
     let msg = s.take_error().unwrap();
@@ -91,7 +91,7 @@ fn numbers_are_printed_as_they_were_given() {
     let logs = r.err().expect("fmuType -1 is refused").1;
     let msg = &logs.last().unwrap().message;
     assert!(msg.contains("fmuType = -1 "), "{msg}");
-    let mut s = configured("big");
+    let s = configured("big");
     assert_eq!(s.set_real("mass", 1e308), OK);
     assert_eq!(s.exit_init(), ERROR);
     let msg = s.take_error().unwrap();
