@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{87415535-203e-291d-be28-7390fa50fa18}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{9b6775be-4203-fbfc-cf92-e60ade730d41}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MultiContactCoM" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -40,31 +40,31 @@
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="mass" valueReference="1" description="Total robot mass m, 1 to 1000 kg (fixed)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="65.0"/>
+      <Real unit="kg" min="1.0" max="1000.0" start="65.0"/>
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="gravity" valueReference="2" description="Gravity g, 1 to 30 m/s2 (fixed)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="9.8"/>
+      <Real unit="m/s2" min="1.0" max="30.0" start="9.8"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="dt" valueReference="3" description="Control period DeltaT of the internal control cycles, in (0, 0.1] s (fixed); cycles run on the grid startTime + k*dt." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.005"/>
+      <Real unit="s" max="0.1" start="0.005"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="previewTime" valueReference="4" description="Preview time T_p = F*dt of the long-term window (fixed): an integer multiple of dt, 2 to 100000 periods." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="1.6"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="shortTermPoles[1]" valueReference="5" description="Closed-loop eigenvalue 1 of the short-term tracking (eq. 26), inside the unit circle (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.015"/>
+    <ScalarVariable name="shortTermPoles[1]" valueReference="5" description="Closed-loop eigenvalue 1 of the short-term tracking (eq. 26), in [0, 1); the two larger ones at least exp(-dt/0.05 s), a tracking time constant of at least 50 ms (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real min="0.0" start="0.015"/>
     </ScalarVariable>
     <!-- index 6 -->
-    <ScalarVariable name="shortTermPoles[2]" valueReference="6" description="Closed-loop eigenvalue 2 of the short-term tracking (eq. 26), inside the unit circle (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.985"/>
+    <ScalarVariable name="shortTermPoles[2]" valueReference="6" description="Closed-loop eigenvalue 2 of the short-term tracking (eq. 26), in [0, 1); the two larger ones at least exp(-dt/0.05 s), a tracking time constant of at least 50 ms (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real min="0.0" start="0.985"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="shortTermPoles[3]" valueReference="7" description="Closed-loop eigenvalue 3 of the short-term tracking (eq. 26), inside the unit circle (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.985"/>
+    <ScalarVariable name="shortTermPoles[3]" valueReference="7" description="Closed-loop eigenvalue 3 of the short-term tracking (eq. 26), in [0, 1); the two larger ones at least exp(-dt/0.05 s), a tracking time constant of at least 50 ms (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real min="0.0" start="0.985"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="sigma.x" valueReference="8" description="Constant moment term sigma_x of eq. 14-16 (sigma = -dL/dt + internal-force and contact moments, eq. 15), |sigma| &lt;= 0.5 m * mass * gravity; it shifts the representative point u of eq. 17; the limb wrenches keep dL/dt = 0 (tunable)." causality="parameter" variability="tunable" initial="exact">
@@ -76,7 +76,7 @@
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="minPendulumHeight" valueReference="10" description="Smallest accepted virtual pendulum height z_G - sum(alpha p_z) of eq. 18, 0.01 to 1 m (fixed)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.05"/>
+      <Real unit="m" min="0.01" max="1.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="contactThreshold" valueReference="11" description="Normal force above which a limb counts as in contact, &gt; 0 and at most mass * gravity (tunable)." causality="parameter" variability="tunable" initial="exact">
@@ -84,19 +84,19 @@
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="contactDebounce" valueReference="12" description="Consecutive control cycles above contactThreshold that confirm a contact, 0 to 1000; a landing is taken at the first of them (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <Integer start="2"/>
+      <Integer min="0" max="1000" start="2"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="timingMargin" valueReference="13" description="Largest shortening or extension of a phase by the contact-timing adjustment, 0 to 2 s (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <Real unit="s" start="0.2"/>
+      <Real unit="s" min="0.0" max="2.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="landingSpeed" valueReference="14" description="Speed of the swing limb along the surface normal during the acceptable landing time, 0.01 to 2 m/s (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <Real unit="m/s" start="0.2"/>
+      <Real unit="m/s" min="0.01" max="2.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="friction" valueReference="15" description="Friction coefficient mu of the friction pyramids, 0.05 to 2; contact slopes up to atan(mu) are accepted (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.7"/>
+      <Real min="0.05" max="2.0" start="0.7"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="contactSensing" valueReference="16" description="true: detect contacts from the measured wrench inputs; false: ignore them and assume every contact happens as planned (tunable)." causality="parameter" variability="tunable" initial="exact">
@@ -111,99 +111,99 @@
       <String start=""/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="leftFoot.measured.force.x" valueReference="100" description="Measured contact force of the left foot (world frame), x." causality="input" variability="continuous">
+    <ScalarVariable name="leftFoot.measured.force.x" valueReference="100" description="Measured contact force of the left foot (world frame), x; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="leftFoot.measured.force.y" valueReference="101" description="Measured contact force of the left foot (world frame), y." causality="input" variability="continuous">
+    <ScalarVariable name="leftFoot.measured.force.y" valueReference="101" description="Measured contact force of the left foot (world frame), y; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="leftFoot.measured.force.z" valueReference="102" description="Measured contact force of the left foot (world frame), z." causality="input" variability="continuous">
+    <ScalarVariable name="leftFoot.measured.force.z" valueReference="102" description="Measured contact force of the left foot (world frame), z; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="leftFoot.measured.moment.x" valueReference="103" description="Measured contact moment of the left foot about its contact position (world frame), x." causality="input" variability="continuous">
+    <ScalarVariable name="leftFoot.measured.moment.x" valueReference="103" description="Measured contact moment of the left foot about its contact position (world frame), x; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="leftFoot.measured.moment.y" valueReference="104" description="Measured contact moment of the left foot about its contact position (world frame), y." causality="input" variability="continuous">
+    <ScalarVariable name="leftFoot.measured.moment.y" valueReference="104" description="Measured contact moment of the left foot about its contact position (world frame), y; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="leftFoot.measured.moment.z" valueReference="105" description="Measured contact moment of the left foot about its contact position (world frame), z." causality="input" variability="continuous">
+    <ScalarVariable name="leftFoot.measured.moment.z" valueReference="105" description="Measured contact moment of the left foot about its contact position (world frame), z; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="rightFoot.measured.force.x" valueReference="106" description="Measured contact force of the right foot (world frame), x." causality="input" variability="continuous">
+    <ScalarVariable name="rightFoot.measured.force.x" valueReference="106" description="Measured contact force of the right foot (world frame), x; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="rightFoot.measured.force.y" valueReference="107" description="Measured contact force of the right foot (world frame), y." causality="input" variability="continuous">
+    <ScalarVariable name="rightFoot.measured.force.y" valueReference="107" description="Measured contact force of the right foot (world frame), y; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="rightFoot.measured.force.z" valueReference="108" description="Measured contact force of the right foot (world frame), z." causality="input" variability="continuous">
+    <ScalarVariable name="rightFoot.measured.force.z" valueReference="108" description="Measured contact force of the right foot (world frame), z; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="rightFoot.measured.moment.x" valueReference="109" description="Measured contact moment of the right foot about its contact position (world frame), x." causality="input" variability="continuous">
+    <ScalarVariable name="rightFoot.measured.moment.x" valueReference="109" description="Measured contact moment of the right foot about its contact position (world frame), x; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="rightFoot.measured.moment.y" valueReference="110" description="Measured contact moment of the right foot about its contact position (world frame), y." causality="input" variability="continuous">
+    <ScalarVariable name="rightFoot.measured.moment.y" valueReference="110" description="Measured contact moment of the right foot about its contact position (world frame), y; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="rightFoot.measured.moment.z" valueReference="111" description="Measured contact moment of the right foot about its contact position (world frame), z." causality="input" variability="continuous">
+    <ScalarVariable name="rightFoot.measured.moment.z" valueReference="111" description="Measured contact moment of the right foot about its contact position (world frame), z; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="leftHand.measured.force.x" valueReference="112" description="Measured contact force of the left hand (world frame), x." causality="input" variability="continuous">
+    <ScalarVariable name="leftHand.measured.force.x" valueReference="112" description="Measured contact force of the left hand (world frame), x; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="leftHand.measured.force.y" valueReference="113" description="Measured contact force of the left hand (world frame), y." causality="input" variability="continuous">
+    <ScalarVariable name="leftHand.measured.force.y" valueReference="113" description="Measured contact force of the left hand (world frame), y; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="leftHand.measured.force.z" valueReference="114" description="Measured contact force of the left hand (world frame), z." causality="input" variability="continuous">
+    <ScalarVariable name="leftHand.measured.force.z" valueReference="114" description="Measured contact force of the left hand (world frame), z; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="leftHand.measured.moment.x" valueReference="115" description="Measured contact moment of the left hand about its contact position (world frame), x." causality="input" variability="continuous">
+    <ScalarVariable name="leftHand.measured.moment.x" valueReference="115" description="Measured contact moment of the left hand about its contact position (world frame), x; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="leftHand.measured.moment.y" valueReference="116" description="Measured contact moment of the left hand about its contact position (world frame), y." causality="input" variability="continuous">
+    <ScalarVariable name="leftHand.measured.moment.y" valueReference="116" description="Measured contact moment of the left hand about its contact position (world frame), y; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="leftHand.measured.moment.z" valueReference="117" description="Measured contact moment of the left hand about its contact position (world frame), z." causality="input" variability="continuous">
+    <ScalarVariable name="leftHand.measured.moment.z" valueReference="117" description="Measured contact moment of the left hand about its contact position (world frame), z; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="rightHand.measured.force.x" valueReference="118" description="Measured contact force of the right hand (world frame), x." causality="input" variability="continuous">
+    <ScalarVariable name="rightHand.measured.force.x" valueReference="118" description="Measured contact force of the right hand (world frame), x; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="rightHand.measured.force.y" valueReference="119" description="Measured contact force of the right hand (world frame), y." causality="input" variability="continuous">
+    <ScalarVariable name="rightHand.measured.force.y" valueReference="119" description="Measured contact force of the right hand (world frame), y; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="rightHand.measured.force.z" valueReference="120" description="Measured contact force of the right hand (world frame), z." causality="input" variability="continuous">
+    <ScalarVariable name="rightHand.measured.force.z" valueReference="120" description="Measured contact force of the right hand (world frame), z; any finite value (a normal force at most contactThreshold, pulling included, is no contact)." causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="rightHand.measured.moment.x" valueReference="121" description="Measured contact moment of the right hand about its contact position (world frame), x." causality="input" variability="continuous">
+    <ScalarVariable name="rightHand.measured.moment.x" valueReference="121" description="Measured contact moment of the right hand about its contact position (world frame), x; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="rightHand.measured.moment.y" valueReference="122" description="Measured contact moment of the right hand about its contact position (world frame), y." causality="input" variability="continuous">
+    <ScalarVariable name="rightHand.measured.moment.y" valueReference="122" description="Measured contact moment of the right hand about its contact position (world frame), y; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="rightHand.measured.moment.z" valueReference="123" description="Measured contact moment of the right hand about its contact position (world frame), z." causality="input" variability="continuous">
+    <ScalarVariable name="rightHand.measured.moment.z" valueReference="123" description="Measured contact moment of the right hand about its contact position (world frame), z; any finite value." causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 43 -->
@@ -219,11 +219,11 @@
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="modification.currentDurationChange" valueReference="127" description="Change of the current phase&apos;s duration (clamped to its min/max)." causality="input" variability="continuous">
+    <ScalarVariable name="modification.currentDurationChange" valueReference="127" description="Change of the current phase&apos;s duration, any finite value (the duration is clamped to the phase&apos;s min/max)." causality="input" variability="continuous">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="modification.nextDurationChange" valueReference="128" description="Change of the next phase&apos;s duration (clamped to its min/max)." causality="input" variability="continuous">
+    <ScalarVariable name="modification.nextDurationChange" valueReference="128" description="Change of the next phase&apos;s duration, any finite value (the duration is clamped to the phase&apos;s min/max)." causality="input" variability="continuous">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
     <!-- index 48 -->
@@ -231,51 +231,51 @@
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="leftFoot.measured.position.x" valueReference="130" description="Measured position of the left foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="leftFoot.measured.position.x" valueReference="130" description="Measured position of the left foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="leftFoot.measured.position.y" valueReference="131" description="Measured position of the left foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="leftFoot.measured.position.y" valueReference="131" description="Measured position of the left foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="leftFoot.measured.position.z" valueReference="132" description="Measured position of the left foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="leftFoot.measured.position.z" valueReference="132" description="Measured position of the left foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="rightFoot.measured.position.x" valueReference="133" description="Measured position of the right foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="rightFoot.measured.position.x" valueReference="133" description="Measured position of the right foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="rightFoot.measured.position.y" valueReference="134" description="Measured position of the right foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="rightFoot.measured.position.y" valueReference="134" description="Measured position of the right foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="rightFoot.measured.position.z" valueReference="135" description="Measured position of the right foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="rightFoot.measured.position.z" valueReference="135" description="Measured position of the right foot (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="leftHand.measured.position.x" valueReference="136" description="Measured position of the left hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="leftHand.measured.position.x" valueReference="136" description="Measured position of the left hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="leftHand.measured.position.y" valueReference="137" description="Measured position of the left hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="leftHand.measured.position.y" valueReference="137" description="Measured position of the left hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="leftHand.measured.position.z" valueReference="138" description="Measured position of the left hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="leftHand.measured.position.z" valueReference="138" description="Measured position of the left hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="rightHand.measured.position.x" valueReference="139" description="Measured position of the right hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="rightHand.measured.position.x" valueReference="139" description="Measured position of the right hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), x; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="rightHand.measured.position.y" valueReference="140" description="Measured position of the right hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="rightHand.measured.position.y" valueReference="140" description="Measured position of the right hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), y; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="rightHand.measured.position.z" valueReference="141" description="Measured position of the right hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; used when measuredPositionsConnected." causality="input" variability="continuous">
+    <ScalarVariable name="rightHand.measured.position.z" valueReference="141" description="Measured position of the right hand (world frame, the plant&apos;s forward kinematics; the point its measured wrench is about), z; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal)." causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 61 -->

@@ -277,3 +277,105 @@ fn documentation_lists_every_variable_with_its_unit() {
     }
     assert!(html.contains("fmi2DoStep") && html.contains("fmpy"));
 }
+
+/// The `min`/`max` attributes are the core's own ranges, not a copy: each end written is
+/// accepted by the core and a value just beyond it refused, and every parameter whose range
+/// depends on no other parameter has them.
+#[test]
+fn min_max_attributes_are_the_cores_ranges() {
+    use multicontact_com::fmi::buffers::ParamValues;
+    use multicontact_com::fmi::model_description::range_attributes;
+    use multicontact_com::fmi::variables::Binding;
+    let mut checked = Vec::new();
+    for v in Table::get().variables() {
+        let (min, max) = range_attributes(v);
+        let accepts = |x: f64| {
+            let mut p = ParamValues::initial();
+            if v.name.starts_with("shortTermPoles") {
+                // The two larger poles have a rule of their own: keep the others slow.
+                p.short_term_poles = [0.99; 3];
+            }
+            if v.name == "dt" {
+                // F and the poles' time-constant rule follow dt: keep them valid for any dt.
+                p.preview_time = 320.0 * x;
+                p.short_term_poles = [0.0, 1.0 - 1e-12, 1.0 - 1e-12];
+            }
+            match v.binding {
+                Binding::RealParam(slot) => *slot(&mut p, v.at) = x,
+                Binding::IntegerParam(slot) => *slot(&mut p, v.at) = x as i32,
+                _ => panic!("{}: a range on a variable that is not a number parameter", v.name),
+            }
+            p.to_params().is_ok()
+        };
+        if min.is_none() && max.is_none() {
+            continue;
+        }
+        let step = |x: f64| {
+            if v.ty == multicontact_com::fmi::variables::VarType::Integer {
+                1.0
+            } else {
+                1e-9 * x.abs().max(1.0)
+            }
+        };
+        if let Some(m) = &min {
+            let m: f64 = m.parse().unwrap();
+            assert!(accepts(m), "{}: min = {m} refused by the core", v.name);
+            assert!(
+                !accepts(m - step(m)),
+                "{}: the core accepts below min = {m}",
+                v.name
+            );
+        }
+        if let Some(m) = &max {
+            let m: f64 = m.parse().unwrap();
+            assert!(accepts(m), "{}: max = {m} refused by the core", v.name);
+            assert!(
+                !accepts(m + step(m)),
+                "{}: the core accepts above max = {m}",
+                v.name
+            );
+        }
+        // An open end is refused itself, and the range's inside next to it accepted.
+        let r = v.range.unwrap();
+        if !r.min_closed {
+            assert!(
+                !accepts(r.min) && accepts(r.min + step(r.min)),
+                "{}: open min {}",
+                v.name,
+                r.min
+            );
+        }
+        if !r.max_closed {
+            assert!(
+                !accepts(r.max) && accepts(r.max - step(r.max)),
+                "{}: open max {}",
+                v.name,
+                r.max
+            );
+        }
+        checked.push(v.name.clone());
+    }
+    let expected = [
+        "mass",
+        "gravity",
+        "dt",
+        "shortTermPoles[1]",
+        "shortTermPoles[2]",
+        "shortTermPoles[3]",
+        "minPendulumHeight",
+        "contactDebounce",
+        "timingMargin",
+        "landingSpeed",
+        "friction",
+    ];
+    assert_eq!(checked, expected);
+    let xml = model_description_xml(Table::get()).unwrap();
+    assert!(
+        xml.contains(r#"<Real unit="kg" min="1.0" max="1000.0" start="65.0"/>"#),
+        "mass range not in the XML"
+    );
+    assert!(
+        xml.contains(r#"<Integer min="0" max="1000" start="2"/>"#),
+        "contactDebounce range not in the XML"
+    );
+}

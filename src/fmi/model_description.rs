@@ -10,7 +10,7 @@
 
 use super::constants::{MODEL_IDENTIFIER, TIME_TOLERANCE};
 use super::logger::Category;
-use super::variables::{Binding, Causality, Initial, Start, Table, Variable, UNITS};
+use super::variables::{Binding, Causality, Initial, Start, Table, VarType, Variable, UNITS};
 use crate::generator::plan::{Plan, DEFAULT_PLAN_TOML};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, BytesText, Event};
 use quick_xml::Writer;
@@ -77,8 +77,16 @@ pub fn interface_text(table: &Table) -> String {
             None => "-".to_string(),
         };
         s.push_str(&format!(
-            "var {}|{}|{:?}|{:?}|{:?}|{:?}|{start}|{:?}|{}\n",
-            v.name, v.vr, v.ty, v.causality, v.variability, v.initial, v.unit, v.description
+            "var {}|{}|{:?}|{:?}|{:?}|{:?}|{start}|{:?}|{:?}|{}\n",
+            v.name,
+            v.vr,
+            v.ty,
+            v.causality,
+            v.variability,
+            v.initial,
+            v.unit,
+            range_attributes(v),
+            v.description
         ));
     }
     s
@@ -283,6 +291,13 @@ fn write_variable(w: &mut Writer<Vec<u8>>, v: &Variable) -> io::Result<()> {
     if let Some(u) = v.unit {
         ty.push_attribute(("unit", u));
     }
+    let (min, max) = range_attributes(v);
+    if let Some(m) = &min {
+        ty.push_attribute(("min", m.as_str()));
+    }
+    if let Some(m) = &max {
+        ty.push_attribute(("max", m.as_str()));
+    }
     let start = v.start.as_ref().map(Start::xml);
     if let Some(s) = &start {
         ty.push_attribute(("start", s.as_str()));
@@ -290,6 +305,22 @@ fn write_variable(w: &mut Writer<Vec<u8>>, v: &Variable) -> io::Result<()> {
     w.write_event(Event::Empty(ty))?;
     w.write_event(Event::End(BytesEnd::new("ScalarVariable")))?;
     Ok(())
+}
+
+/// The `min`/`max` attributes of a variable: the closed ends of the core's range (an open
+/// end has no FMI attribute: `min`/`max` are inclusive).
+pub fn range_attributes(v: &Variable) -> (Option<String>, Option<String>) {
+    let Some(r) = v.range else {
+        return (None, None);
+    };
+    let text = |x: f64| match v.ty {
+        VarType::Integer => format!("{}", x as i64),
+        _ => format!("{x:?}"),
+    };
+    (
+        r.min_closed.then(|| text(r.min)),
+        r.max_closed.then(|| text(r.max)),
+    )
 }
 
 fn html_escape(s: &str) -> String {

@@ -35,7 +35,7 @@ use super::buffers::{Inputs, ParamValues};
 use super::encoding::qp_status_code;
 use super::plan_source;
 use crate::generator::limb::Limb;
-use crate::generator::params::Params;
+use crate::generator::params::{self, Params, Range};
 use crate::generator::Output;
 use std::sync::OnceLock;
 
@@ -271,6 +271,9 @@ pub struct Row {
     pub binding: Binding,
     /// Description template.
     pub description: &'static str,
+    /// The core's constant range of the field, when it has one (the closed ends become the
+    /// `min`/`max` attributes).
+    pub range: Option<Range>,
 }
 
 impl Row {
@@ -290,6 +293,15 @@ impl Row {
             core,
             binding,
             description,
+            range: None,
+        }
+    }
+
+    /// The same row with the core's constant range of its field.
+    const fn range(self, range: Range) -> Row {
+        Row {
+            range: Some(range),
+            ..self
         }
     }
 
@@ -393,8 +405,10 @@ fn count(n: impl TryInto<i32>) -> i32 {
 
 /// Parameters (VR 1..).
 const PARAMETERS: &[Row] = &[
-    param("mass", 1, Some("kg"), "mass", |p, _| &mut p.mass, "Total robot mass m, 1 to 1000 kg (fixed)."),
-    param("gravity", 2, Some("m/s2"), "gravity", |p, _| &mut p.gravity, "Gravity g, 1 to 30 m/s2 (fixed)."),
+    param("mass", 1, Some("kg"), "mass", |p, _| &mut p.mass, "Total robot mass m, 1 to 1000 kg (fixed).")
+        .range(params::MASS_RANGE),
+    param("gravity", 2, Some("m/s2"), "gravity", |p, _| &mut p.gravity, "Gravity g, 1 to 30 m/s2 (fixed).")
+        .range(params::GRAVITY_RANGE),
     param(
         "dt",
         3,
@@ -402,7 +416,8 @@ const PARAMETERS: &[Row] = &[
         "dt",
         |p, _| &mut p.dt,
         "Control period DeltaT of the internal control cycles, in (0, 0.1] s (fixed); cycles run on the grid startTime + k*dt.",
-    ),
+    )
+    .range(params::DT_RANGE),
     param(
         "previewTime",
         4,
@@ -417,8 +432,9 @@ const PARAMETERS: &[Row] = &[
         None,
         "short_term_poles[{i}]",
         |p, at| &mut p.short_term_poles[at.i],
-        "Closed-loop eigenvalue {n} of the short-term tracking (eq. 26), inside the unit circle (tunable).",
+        "Closed-loop eigenvalue {n} of the short-term tracking (eq. 26), in [0, 1); the two larger ones at least exp(-dt/0.05 s), a tracking time constant of at least 50 ms (tunable).",
     )
+    .range(params::POLE_RANGE)
     .times(3),
     param(
         "sigma.{axis}",
@@ -436,7 +452,8 @@ const PARAMETERS: &[Row] = &[
         "min_pendulum_height",
         |p, _| &mut p.min_pendulum_height,
         "Smallest accepted virtual pendulum height z_G - sum(alpha p_z) of eq. 18, 0.01 to 1 m (fixed).",
-    ),
+    )
+    .range(params::MIN_PENDULUM_HEIGHT_RANGE),
     param(
         "contactThreshold",
         11,
@@ -451,7 +468,8 @@ const PARAMETERS: &[Row] = &[
         "contact_debounce",
         |p, _| &mut p.contact_debounce,
         "Consecutive control cycles above contactThreshold that confirm a contact, 0 to 1000; a landing is taken at the first of them (tunable).",
-    ),
+    )
+    .range(Range::closed(0.0, params::CONTACT_DEBOUNCE_MAX as f64)),
     param(
         "timingMargin",
         13,
@@ -459,7 +477,8 @@ const PARAMETERS: &[Row] = &[
         "timing_margin",
         |p, _| &mut p.timing_margin,
         "Largest shortening or extension of a phase by the contact-timing adjustment, 0 to 2 s (tunable).",
-    ),
+    )
+    .range(params::TIMING_MARGIN_RANGE),
     param(
         "landingSpeed",
         14,
@@ -467,7 +486,8 @@ const PARAMETERS: &[Row] = &[
         "landing_speed",
         |p, _| &mut p.landing_speed,
         "Speed of the swing limb along the surface normal during the acceptable landing time, 0.01 to 2 m/s (tunable).",
-    ),
+    )
+    .range(params::LANDING_SPEED_RANGE),
     param(
         "friction",
         15,
@@ -475,7 +495,8 @@ const PARAMETERS: &[Row] = &[
         "friction",
         |p, _| &mut p.friction,
         "Friction coefficient mu of the friction pyramids, 0.05 to 2; contact slopes up to atan(mu) are accepted (tunable).",
-    ),
+    )
+    .range(params::FRICTION_RANGE),
     Row::new(
         "contactSensing",
         16,
@@ -510,7 +531,7 @@ const MEASURED_WRENCH: &[Row] = &[
         "N",
         "{limb_plan}.force.{axis}",
         |u, at| &mut u.force[at.limb][at.i],
-        "Measured contact force of the {limb_text} (world frame), {axis}.",
+        "Measured contact force of the {limb_text} (world frame), {axis}; any finite value (a normal force at most contactThreshold, pulling included, is no contact).",
     )
     .xyz(),
     input(
@@ -519,7 +540,7 @@ const MEASURED_WRENCH: &[Row] = &[
         "N.m",
         "{limb_plan}.moment.{axis}",
         |u, at| &mut u.moment[at.limb][at.i],
-        "Measured contact moment of the {limb_text} about its contact position (world frame), {axis}.",
+        "Measured contact moment of the {limb_text} about its contact position (world frame), {axis}; any finite value.",
     )
     .xyz(),
 ];
@@ -531,7 +552,7 @@ const MEASURED_POSITION: &[Row] = &[input(
     "m",
     "{limb_plan}.position.{axis}",
     |u, at| &mut u.position[at.limb][at.i],
-    "Measured position of the {limb_text} (world frame, the plant's forward kinematics; the point its measured wrench is about), {axis}; used when measuredPositionsConnected.",
+    "Measured position of the {limb_text} (world frame, the plant's forward kinematics; the point its measured wrench is about), {axis}; any finite value, used when measuredPositionsConnected (a landing correction is clamped to 0.2 m along the contact normal).",
 )
 .xyz()];
 
@@ -552,7 +573,7 @@ const MODIFICATION: &[Row] = &[
         "s",
         "current_duration_change",
         |u, _| &mut u.current_duration_change,
-        "Change of the current phase's duration (clamped to its min/max).",
+        "Change of the current phase's duration, any finite value (the duration is clamped to the phase's min/max).",
     ),
     input(
         "modification.nextDurationChange",
@@ -560,7 +581,7 @@ const MODIFICATION: &[Row] = &[
         "s",
         "next_duration_change",
         |u, _| &mut u.next_duration_change,
-        "Change of the next phase's duration (clamped to its min/max).",
+        "Change of the next phase's duration, any finite value (the duration is clamped to the phase's min/max).",
     ),
     input(
         "modification.comHeightOffset",
@@ -785,6 +806,8 @@ pub struct Variable {
     pub at: At,
     /// The core's name of the field (parameters and inputs bound to the core).
     pub core_field: Option<String>,
+    /// The core's constant range of the field (`min`/`max` attributes of its closed ends).
+    pub range: Option<Range>,
 }
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -837,6 +860,7 @@ impl Row {
                 binding: b,
                 at,
                 core_field,
+                range: self.range,
             }
         })
     }

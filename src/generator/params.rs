@@ -101,6 +101,74 @@ impl Default for Params {
 
 const CONTACT_DEBOUNCE_RANGE: &str = "must be in 0..=1000 cycles";
 
+/// The constant range of a parameter (one that depends on no other): `min` to `max`, each
+/// end closed or open. [`Params::validate`] checks these, and the FMU writes the closed ends
+/// as the `min`/`max` attributes of its variables, so the two cannot disagree.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    /// Lower end.
+    pub min: f64,
+    /// Whether `min` itself is accepted.
+    pub min_closed: bool,
+    /// Upper end.
+    pub max: f64,
+    /// Whether `max` itself is accepted.
+    pub max_closed: bool,
+}
+
+impl Range {
+    /// [min, max].
+    pub const fn closed(min: f64, max: f64) -> Range {
+        Range {
+            min,
+            min_closed: true,
+            max,
+            max_closed: true,
+        }
+    }
+
+    /// Whether `v` lies in the range (never for NaN).
+    pub fn contains(&self, v: f64) -> bool {
+        let lo = if self.min_closed {
+            v >= self.min
+        } else {
+            v > self.min
+        };
+        let hi = if self.max_closed {
+            v <= self.max
+        } else {
+            v < self.max
+        };
+        lo && hi
+    }
+}
+
+/// Range of `mass` \[kg\].
+pub const MASS_RANGE: Range = Range::closed(1.0, 1000.0);
+/// Range of `gravity` [m/s²].
+pub const GRAVITY_RANGE: Range = Range::closed(1.0, 30.0);
+/// Range of `dt` \[s\]: (0, 0.1].
+pub const DT_RANGE: Range = Range {
+    min_closed: false,
+    ..Range::closed(0.0, 0.1)
+};
+/// Range of each of `short_term_poles`: [0, 1) (see [`Params::validate`] for the rule on the
+/// two larger ones).
+pub const POLE_RANGE: Range = Range {
+    max_closed: false,
+    ..Range::closed(0.0, 1.0)
+};
+/// Range of `min_pendulum_height` \[m\].
+pub const MIN_PENDULUM_HEIGHT_RANGE: Range = Range::closed(0.01, 1.0);
+/// Largest `contact_debounce` \[cycles\] (the smallest is 0).
+pub const CONTACT_DEBOUNCE_MAX: u32 = 1000;
+/// Range of `timing_margin` \[s\].
+pub const TIMING_MARGIN_RANGE: Range = Range::closed(0.0, 2.0);
+/// Range of `landing_speed` \[m/s\].
+pub const LANDING_SPEED_RANGE: Range = Range::closed(0.01, 2.0);
+/// Range of `friction`.
+pub const FRICTION_RANGE: Range = Range::closed(0.05, 2.0);
+
 /// Shortest time constant −ΔT/ln λ of the two slower short-term poles (eq. 26) \[s\].
 pub const MIN_TRACKING_TIME_CONSTANT: f64 = 0.05;
 
@@ -120,7 +188,7 @@ fn check(field: &'static str, value: f64, ok: bool, message: &'static str) -> Re
 }
 
 fn check_dt(dt: f64) -> Result<(), ParamError> {
-    check("dt", dt, dt > 0.0 && dt <= 0.1, "must be in (0, 0.1] s")
+    check("dt", dt, DT_RANGE.contains(dt), "must be in (0, 0.1] s")
 }
 
 impl Params {
@@ -188,13 +256,13 @@ impl Params {
         check(
             "mass",
             self.mass,
-            (1.0..=1000.0).contains(&self.mass),
+            MASS_RANGE.contains(self.mass),
             "must be in [1, 1000] kg",
         )?;
         check(
             "gravity",
             self.gravity,
-            (1.0..=30.0).contains(&self.gravity),
+            GRAVITY_RANGE.contains(self.gravity),
             "must be in [1, 30] m/s²",
         )?;
         check_dt(self.dt)?;
@@ -214,7 +282,7 @@ impl Params {
             check(
                 NAMES[i],
                 p,
-                (0.0..1.0).contains(&p),
+                POLE_RANGE.contains(p),
                 "must be in [0, 1): inside the unit circle, and not negative (a negative pole alternates its sign every cycle, which turns a change of the long-term trajectory into a ZMP oscillating at the control rate)",
             )?;
         }
@@ -252,7 +320,7 @@ impl Params {
         check(
             "min_pendulum_height",
             self.min_pendulum_height,
-            (0.01..=1.0).contains(&self.min_pendulum_height),
+            MIN_PENDULUM_HEIGHT_RANGE.contains(self.min_pendulum_height),
             "must be in [0.01, 1] m",
         )?;
         check(
@@ -265,25 +333,25 @@ impl Params {
         check(
             "contact_debounce",
             db,
-            self.contact_debounce <= 1000,
+            self.contact_debounce <= CONTACT_DEBOUNCE_MAX,
             CONTACT_DEBOUNCE_RANGE,
         )?;
         check(
             "timing_margin",
             self.timing_margin,
-            (0.0..=2.0).contains(&self.timing_margin),
+            TIMING_MARGIN_RANGE.contains(self.timing_margin),
             "must be in [0, 2] s",
         )?;
         check(
             "landing_speed",
             self.landing_speed,
-            (0.01..=2.0).contains(&self.landing_speed),
+            LANDING_SPEED_RANGE.contains(self.landing_speed),
             "must be in [0.01, 2] m/s",
         )?;
         check(
             "friction",
             self.friction,
-            (0.05..=2.0).contains(&self.friction),
+            FRICTION_RANGE.contains(self.friction),
             "must be in [0.05, 2]",
         )?;
         Ok(())
