@@ -1,0 +1,164 @@
+//! Broken invariants and the known open ones.
+//!
+//! A broken invariant is a panic (a libFuzzer crash), unless it is a [`KNOWN`] finding: a
+//! product bug already reported, with its regression test `tests/issue_*.rs` marked
+//! `#[ignore]` until the fix lands. A known finding is printed once per process and the
+//! input goes on, so that the bounded CI run keeps looking for new bugs. With
+//! `MCC_FUZZ_STRICT=1` every finding is a crash. When a fix lands, its entry here goes
+//! (and the `#[ignore]` of its test): from then on the fuzzer guards it too.
+
+use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Kinds of broken invariants that can be tolerated while known.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Finding {
+    /// The FMU caught a panic (logged as an internal error).
+    CaughtPanic,
+    /// fmi2OK with a non-finite output.
+    NonFiniteAfterOk,
+    /// A message longer than [`crate::host::MAX_MESSAGE_BYTES`].
+    LongMessage,
+    /// After `fmi2SetFMUstate` the instance is in a state it can never leave (only
+    /// `fmi2FreeInstance` is answered).
+    StuckAfterSetState,
+    /// A forged state's call-sequence state has no generator behind it (outputs refused).
+    StateWithoutGenerator,
+}
+
+/// When a known finding is tolerated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum When {
+    /// Always.
+    Any,
+    /// After `fmi2SetFMUstate` of a deserialized state whose bytes were mutated behind a
+    /// recomputed frame ([`forged`]).
+    Forged,
+    /// After `fmi2SetReal` accepted a parameter or input of magnitude above
+    /// [`UNPHYSICAL`] ([`unphysical`]).
+    Unphysical,
+}
+
+/// Magnitude above which no parameter or input of this FMU is physical (forces of a
+/// 65 kg robot are below 10⁴ N, lengths below 10³ m, times below 3600 s).
+pub const UNPHYSICAL: f64 = 1e4;
+
+/// A reported, not yet fixed finding.
+pub struct Known {
+    /// What broke.
+    pub finding: Finding,
+    /// When it is tolerated.
+    pub when: When,
+    /// Its regression test.
+    pub test: &'static str,
+    /// One line on the bug.
+    pub what: &'static str,
+}
+
+/// The open findings (see the fuzzing report in `tests/fuzz/README.md`).
+pub const KNOWN: &[Known] = &[
+    Known {
+        finding: Finding::NonFiniteAfterOk,
+        when: When::Forged,
+        test: "tests/issue_forged_fmu_state_accepted.rs",
+        what: "fmi2DeSerializeFMUstate checks the frame, not the content: a state with NaN fields is accepted and steps with fmi2OK into NaN outputs",
+    },
+    Known {
+        finding: Finding::CaughtPanic,
+        when: When::Forged,
+        test: "tests/issue_forged_fmu_state_accepted.rs",
+        what: "fmi2DeSerializeFMUstate checks the frame, not the content: a state with a phase index beyond the plan is accepted and fmi2DoStep panics (index out of bounds)",
+    },
+    Known {
+        finding: Finding::StuckAfterSetState,
+        when: When::Forged,
+        test: "tests/issue_forged_fmu_state_accepted.rs",
+        what: "fmi2DeSerializeFMUstate accepts a state in call-sequence state Fatal or StepInProgress: after fmi2SetFMUstate only fmi2FreeInstance is answered",
+    },
+    Known {
+        finding: Finding::StateWithoutGenerator,
+        when: When::Forged,
+        test: "tests/issue_forged_fmu_state_accepted.rs",
+        what: "fmi2DeSerializeFMUstate accepts state StepComplete without a generator: outputs and fmi2DoStep then fail as an internal error",
+    },
+    Known {
+        finding: Finding::NonFiniteAfterOk,
+        when: When::Unphysical,
+        test: "tests/issue_unphysical_inputs_accepted.rs",
+        what: "issue 11 §1: parameters and inputs have no physical range (modification.nextLandingOffset = -1e308 is accepted, fmi2DoStep then returns fmi2OK with NaN outputs)",
+    },
+    Known {
+        finding: Finding::LongMessage,
+        when: When::Any,
+        test: "tests/issue_echoed_values_not_capped.rs",
+        what: "issue 11 §3: refused plan paths, TOML keys, resource URIs and GUIDs are echoed whole into one log message",
+    },
+];
+
+thread_local! {
+    static FORGED: Cell<bool> = const { Cell::new(false) };
+    static UNPHYSICAL_SET: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Whether the instance runs a state forged behind a recomputed frame.
+pub fn forged() -> bool {
+    FORGED.with(Cell::get)
+}
+
+/// Mark whether the instance runs a forged state.
+pub fn set_forged(on: bool) {
+    FORGED.with(|f| f.set(on));
+}
+
+/// Whether the instance accepted an unphysical value.
+pub fn unphysical() -> bool {
+    UNPHYSICAL_SET.with(Cell::get)
+}
+
+/// Mark whether the instance accepted an unphysical value.
+pub fn set_unphysical(on: bool) {
+    UNPHYSICAL_SET.with(|f| f.set(on));
+}
+
+fn applies(w: When) -> bool {
+    match w {
+        When::Any => true,
+        When::Forged => forged(),
+        When::Unphysical => unphysical(),
+    }
+}
+
+/// Every finding a crash (`MCC_FUZZ_STRICT=1`).
+pub fn strict() -> bool {
+    static S: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *S.get_or_init(|| std::env::var("MCC_FUZZ_STRICT").is_ok_and(|v| v == "1"))
+}
+
+static SEEN: [AtomicU64; 8] = [const { AtomicU64::new(0) }; 8];
+
+/// How often each [`KNOWN`] entry was met in this process.
+pub fn counts() -> Vec<(&'static str, u64)> {
+    KNOWN
+        .iter()
+        .enumerate()
+        .map(|(i, k)| (k.test, SEEN[i].load(Ordering::Relaxed)))
+        .collect()
+}
+
+/// A broken invariant: a panic, unless it is known and not `strict`.
+pub fn violated(finding: Finding, message: &str) {
+    if !strict() {
+        let hit = KNOWN.iter().position(|k| k.finding == finding && applies(k.when));
+        if let Some(i) = hit {
+            if SEEN[i].fetch_add(1, Ordering::Relaxed) == 0 {
+                let head: String = message.chars().take(400).collect();
+                eprintln!(
+                    "fuzz: known finding ({}; set MCC_FUZZ_STRICT=1 to stop on it): {}\n      first case: {head}",
+                    KNOWN[i].test, KNOWN[i].what
+                );
+            }
+            return;
+        }
+    }
+    panic!("{message}");
+}
