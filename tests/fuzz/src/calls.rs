@@ -29,7 +29,7 @@ use std::ffi::{CStr, CString};
 use std::ptr::null_mut;
 
 /// Most calls per input.
-pub const MAX_OPS: usize = 64;
+pub const MAX_OPS: usize = 48;
 /// Most control cycles one `fmi2DoStep` of the fuzzer may run.
 pub const MAX_CYCLES_PER_CALL: f64 = 2000.0;
 /// Most `cycles × max(F, 64)` per `fmi2DoStep` (the cost of a cycle grows with the preview
@@ -485,7 +485,14 @@ impl Run {
             6 => inp.real(),
             _ => now - dt,
         };
-        let k = 1.0 + f64::from(inp.byte());
+        // Mostly a few cycles (the feasible-ZMP QP can take 0.3 ms a cycle), sometimes 400.
+        let b = inp.byte();
+        let k = 1.0
+            + if b < 224 {
+                f64::from(b % 16)
+            } else {
+                f64::from(b - 224) * 13.0
+            };
         let h = match inp.byte() % 8 {
             0..=5 => k * dt,
             6 => inp.real(),
@@ -657,7 +664,24 @@ fn instantiate(inp: &mut Input<'_>) -> Option<Slave> {
             Some(&res),
             logging,
         ),
-        12 => Slave::instantiate(Some(&name), inp.u32(), Some(&guid), Some(&res), logging),
+        12 => {
+            let t = inp.u32();
+            let made = Slave::instantiate(Some(&name), t, Some(&guid), Some(&res), logging);
+            if let Err(log) = &made {
+                // fmi2Type is a C int: a master's -1 must read as -1.
+                let said = format!("fmuType = {} ", t as i32);
+                if !log
+                    .iter()
+                    .any(|e| String::from_utf8_lossy(&e.message).contains(&said))
+                {
+                    violated(
+                        Finding::UnsignedFmuType,
+                        &format!("fmi2Instantiate(fmuType = {}): {log:?}", t as i32),
+                    );
+                }
+            }
+            made
+        }
         13 => Slave::instantiate(None, co, Some(&guid), Some(&res), logging),
         14 => {
             let uri = match inp.byte() % 6 {

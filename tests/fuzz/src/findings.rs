@@ -4,7 +4,8 @@
 //! product bug already reported, with its regression test `tests/issue_*.rs` marked
 //! `#[ignore]` until the fix lands. A known finding is printed once per process and the
 //! input goes on, so that the bounded CI run keeps looking for new bugs. With
-//! `MCC_FUZZ_STRICT=1` every finding is a crash. When a fix lands, its entry here goes
+//! `MCC_FUZZ_STRICT=1` every finding is a crash (or only the listed kinds:
+//! `MCC_FUZZ_STRICT=CaughtPanic,NonFiniteAfterOk`). When a fix lands, its entry here goes
 //! (and the `#[ignore]` of its test): from then on the fuzzer guards it too.
 
 use std::cell::Cell;
@@ -24,7 +25,15 @@ pub enum Finding {
     StuckAfterSetState,
     /// A forged state's call-sequence state has no generator behind it (outputs refused).
     StateWithoutGenerator,
+    /// A number in a message printed with more than [`MAX_DIGITS`] digits in a row (a real
+    /// not in shortest round-trip form).
+    LongNumber,
+    /// `fmuType` printed as an unsigned number.
+    UnsignedFmuType,
 }
+
+/// Most consecutive digits of a number in a message (u64::MAX has 20).
+pub const MAX_DIGITS: usize = 24;
 
 /// When a known finding is tolerated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -93,6 +102,18 @@ pub const KNOWN: &[Known] = &[
         test: "tests/issue_echoed_values_not_capped.rs",
         what: "issue 11 §3: refused plan paths, TOML keys, resource URIs and GUIDs are echoed whole into one log message",
     },
+    Known {
+        finding: Finding::LongNumber,
+        when: When::Any,
+        test: "tests/issue_reals_printed_with_all_digits.rs",
+        what: "issue 11 §3: reals in messages are printed with all digits (1e300 as 301 digits)",
+    },
+    Known {
+        finding: Finding::UnsignedFmuType,
+        when: When::Any,
+        test: "tests/issue_fmu_type_printed_unsigned.rs",
+        what: "issue 11 §3: fmi2Instantiate prints fmuType = -1 as 4294967295",
+    },
 ];
 
 thread_local! {
@@ -128,10 +149,12 @@ fn applies(w: When) -> bool {
     }
 }
 
-/// Every finding a crash (`MCC_FUZZ_STRICT=1`).
-pub fn strict() -> bool {
-    static S: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *S.get_or_init(|| std::env::var("MCC_FUZZ_STRICT").is_ok_and(|v| v == "1"))
+/// Whether `finding` is a crash even when known: `MCC_FUZZ_STRICT=1` (all), or a
+/// comma-separated list of [`Finding`] names (`MCC_FUZZ_STRICT=CaughtPanic,LongMessage`).
+pub fn strict(finding: Finding) -> bool {
+    static S: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    let s = S.get_or_init(|| std::env::var("MCC_FUZZ_STRICT").unwrap_or_default());
+    s == "1" || s.split(',').any(|w| w.trim() == format!("{finding:?}"))
 }
 
 static SEEN: [AtomicU64; 8] = [const { AtomicU64::new(0) }; 8];
@@ -147,7 +170,7 @@ pub fn counts() -> Vec<(&'static str, u64)> {
 
 /// A broken invariant: a panic, unless it is known and not `strict`.
 pub fn violated(finding: Finding, message: &str) {
-    if !strict() {
+    if !strict(finding) {
         let hit = KNOWN.iter().position(|k| k.finding == finding && applies(k.when));
         if let Some(i) = hit {
             if SEEN[i].fetch_add(1, Ordering::Relaxed) == 0 {

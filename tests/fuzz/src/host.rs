@@ -3,7 +3,7 @@
 //! invariants every call and every message must keep. A violated invariant panics outside
 //! any FMI call, which libFuzzer reports as a crash.
 
-use crate::findings::{violated, Finding};
+use crate::findings::{violated, Finding, MAX_DIGITS};
 use fmi_sys::fmi2::*;
 use multicontact_com::fmi::functions as f;
 use multicontact_com::fmi::instance::Instance;
@@ -128,6 +128,43 @@ pub fn stats() -> Stats {
     STATS.with(|s| *s.borrow())
 }
 
+thread_local! {
+    /// Where the last panic happened, with a backtrace (the FMU's boundary catches panics
+    /// inside FMI calls and reports only the payload).
+    static LAST_PANIC: RefCell<Option<String>> = const { RefCell::new(None) };
+}
+
+/// Record the location and backtrace of every panic before the hooks installed so far
+/// (the FMU's quiet hook, libFuzzer's abort) see it. Installed after the first instance,
+/// whose creation installs the FMU's hook.
+fn install_location_hook() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            let bt = std::backtrace::Backtrace::force_capture();
+            let at = info.location().map(|l| l.to_string()).unwrap_or_default();
+            LAST_PANIC.with(|p| *p.borrow_mut() = Some(format!("panic at {at}\n{bt}")));
+            previous(info);
+        }));
+    });
+}
+
+/// Numbers in the FMU's own words (outside the back-quoted values it echoes) have at most
+/// [`MAX_DIGITS`] digits in a row.
+pub fn check_numbers(text: &str) {
+    let own = text.split('`').step_by(2).collect::<Vec<_>>().join(" ");
+    let run = own
+        .split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0);
+    if run > MAX_DIGITS {
+        let head: String = text.chars().take(200).collect();
+        violated(Finding::LongNumber, &format!("a {run}-digit number in: {head}…"));
+    }
+}
+
 /// Whether a message is the panic boundary's report (`fmi2Xxx: internal error (caught
 /// panic: …`). Only the start is looked at: the rest may quote any value a master passed.
 pub fn is_caught_panic(text: &str) -> bool {
@@ -164,12 +201,17 @@ pub fn check_entry(e: &Entry, instance_name: &[u8]) {
         "message is not UTF-8: {head}"
     );
     if is_caught_panic(&text) {
-        violated(Finding::CaughtPanic, &format!("the FMU caught a panic: {text}"));
+        let at = LAST_PANIC.with(|p| p.take()).unwrap_or_default();
+        violated(
+            Finding::CaughtPanic,
+            &format!("the FMU caught a panic: {text}\n{at}"),
+        );
     }
     STATS.with(|s| {
         let mut s = s.borrow_mut();
         s.longest_message = s.longest_message.max(e.message.len());
     });
+    check_numbers(&text);
     if e.message.len() > MAX_MESSAGE_BYTES {
         violated(
             Finding::LongMessage,
@@ -313,6 +355,7 @@ impl Slave {
         if c.is_null() {
             return Err(entries);
         }
+        install_location_hook();
         Ok(Slave {
             c,
             log,

@@ -2,6 +2,7 @@
 //! seed plans; every plan that validates builds a [`Generator`] and runs a few hundred
 //! cycles with finite outputs and the CoM near the plan's supports.
 
+use crate::findings::{violated, Finding};
 use crate::input::Input;
 use multicontact_com::generator::limb::Limb;
 use multicontact_com::generator::params::Params;
@@ -314,12 +315,17 @@ pub fn check_error(e: &PlanError, text: &str) {
     let msg = e.to_string();
     let lines = text.lines().count() + 1;
     let head: String = msg.chars().take(300).collect();
-    assert!(
-        msg.len() <= MAX_ERROR_BYTES,
-        "plan error of {} bytes for {} bytes of text: {head} …",
-        msg.len(),
-        text.len()
-    );
+    if msg.len() > MAX_ERROR_BYTES {
+        violated(
+            Finding::LongMessage,
+            &format!(
+                "plan error of {} bytes for {} bytes of text: {head} …",
+                msg.len(),
+                text.len()
+            ),
+        );
+    }
+    crate::host::check_numbers(&msg);
     match e {
         PlanError::Parse { line, .. } => assert!(*line <= lines, "line {line} of {lines}: {head}"),
         PlanError::Invalid {
@@ -406,11 +412,13 @@ pub fn run_generator(plan: Plan, sensing: bool) {
         Ok(g) => g,
         Err(e) => {
             let msg = e.to_string();
-            assert!(
-                msg.len() <= MAX_ERROR_BYTES,
-                "generator error of {} bytes",
-                msg.len()
-            );
+            if msg.len() > MAX_ERROR_BYTES {
+                violated(
+                    Finding::LongMessage,
+                    &format!("generator error of {} bytes", msg.len()),
+                );
+            }
+            crate::host::check_numbers(&msg);
             return;
         }
     };

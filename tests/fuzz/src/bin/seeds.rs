@@ -26,19 +26,17 @@ fn main() {
         write(&plan, &format!("edit_{k}"), &[0xFF, k, 3, 0, 1, 7, 9, 2, 0]);
     }
 
-    // States at several times of the default walk (flag byte 0: reframed, 1 cycle), with a
-    // 0.1 s preview window (F = 20) to keep them small, and one with the default 1.6 s.
+    // States at several times of the default walk (flag byte 0: reframed, 1 cycle): standing,
+    // shifting the weight, swinging, later in the walk. A 0.1 s preview window (F = 20)
+    // keeps them at 37 kB (the default 1.6 s makes 143 kB; the target's own instance runs
+    // the default, and the decoder reads both alike).
     let state = root.join("fmu_state");
-    for cycles in [0usize, 150, 300, 700, 1100] {
+    for cycles in [0usize, 150, 300, 1100] {
         let s = walked("seeds", cycles, Some(0.1));
         let mut b = vec![0u8];
         b.extend(serialized(&s));
         write(&state, &format!("walk_f20_{cycles}"), &b);
     }
-    let s = walked("seeds", 300, None);
-    let mut b = vec![0u8];
-    b.extend(serialized(&s));
-    write(&state, "walk_f320_300", &b);
 
     // FMI call sequences: instantiate, init (setup, enter, exit), steps, state calls.
     let calls = root.join("fmi_calls");
