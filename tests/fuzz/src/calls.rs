@@ -27,6 +27,7 @@ use multicontact_com::fmi::variables::{Binding, Causality, Table};
 use multicontact_com::generator::plan::DEFAULT_PLAN_TOML;
 use std::ffi::{CStr, CString};
 use std::ptr::null_mut;
+use std::sync::atomic::AtomicU64;
 
 /// Most calls per input.
 pub const MAX_OPS: usize = 48;
@@ -38,7 +39,26 @@ pub const MAX_WORK_PER_CALL: f64 = 2000.0 * 640.0;
 const SLOTS: usize = 4;
 
 /// Accepted steps that would have run longer than [`MAX_CYCLES_PER_CALL`] (not run).
-pub static LONG_STEPS_SKIPPED: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+pub static LONG_STEPS_SKIPPED: AtomicU64 = AtomicU64::new(0);
+/// FMI calls made by the programs (not counting the harness's own checks), by status.
+pub static CALLS: [AtomicU64; 5] = [const { AtomicU64::new(0) }; 5];
+/// `fmi2DoStep` calls that returned fmi2OK.
+pub static STEPS_OK: AtomicU64 = AtomicU64::new(0);
+
+fn report() -> String {
+    let c: Vec<u64> = CALLS.iter().map(findings::get).collect();
+    format!(
+        "fmi_calls: {} FMI calls (OK {}, Warning {}, Discard {}, Error {}, Fatal {}), {} fmi2DoStep OK, {} accepted steps over {MAX_CYCLES_PER_CALL} cycles not run",
+        c.iter().sum::<u64>(),
+        c[0],
+        c[1],
+        c[2],
+        c[3],
+        c[4],
+        findings::get(&STEPS_OK),
+        findings::get(&LONG_STEPS_SKIPPED)
+    )
+}
 
 fn path_of_default_plan() -> String {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../resources/default_plan.toml");
@@ -452,6 +472,9 @@ impl Run {
     /// The checks after every call: status, log, refused → unchanged.
     fn after(&mut self, name: &str, status: fmi2Status, before: (State, Vec<u64>)) {
         trace(|| format!("{name} -> {status} (state {})", self.s.state()));
+        if let Some(c) = CALLS.get(status as usize) {
+            findings::count(c);
+        }
         self.s.done(name, status);
         if status == fmi2Status_fmi2Error {
             let now = self.s.fingerprint();
@@ -503,13 +526,14 @@ impl Run {
         if accepted_size {
             let work = cycles * (preview / dt).max(64.0);
             if cycles > MAX_CYCLES_PER_CALL || work > MAX_WORK_PER_CALL {
-                LONG_STEPS_SKIPPED.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                findings::count(&LONG_STEPS_SKIPPED);
                 return;
             }
         }
         let st = self.s.do_step(t, h);
         trace(|| format!("fmi2DoStep(t = {t}, h = {h}) -> {st}"));
         if st == fmi2Status_fmi2OK {
+            findings::count(&STEPS_OK);
             self.s.assert_outputs_finite("fmi2DoStep");
         } else if st == fmi2Status_fmi2Discard {
             assert_eq!(
@@ -731,6 +755,7 @@ fn instantiate(inp: &mut Input<'_>) -> Option<Slave> {
 
 /// The fuzz target.
 pub fn run(data: &[u8]) {
+    findings::report_at_exit(report);
     let mut inp = Input::new(data);
     let Some(s) = instantiate(&mut inp) else { return };
     findings::set_forged(false);

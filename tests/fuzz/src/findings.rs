@@ -185,3 +185,30 @@ pub fn violated(finding: Finding, message: &str) {
     }
     panic!("{message}");
 }
+
+/// Print `report()` when the process exits (libFuzzer ends with `exit`), once per process.
+pub fn report_at_exit(report: fn() -> String) {
+    static REPORT: std::sync::OnceLock<fn() -> String> = std::sync::OnceLock::new();
+    extern "C" fn print() {
+        if let Some(r) = REPORT.get() {
+            eprintln!("fuzz: {}", r());
+        }
+    }
+    unsafe extern "C" {
+        fn atexit(f: extern "C" fn()) -> std::ffi::c_int;
+    }
+    if REPORT.set(report).is_ok() {
+        // SAFETY: registers a plain function without arguments.
+        unsafe { atexit(print) };
+    }
+}
+
+/// A counter for [`report_at_exit`].
+pub fn count(c: &AtomicU64) {
+    c.fetch_add(1, Ordering::Relaxed);
+}
+
+/// A counter's value.
+pub fn get(c: &AtomicU64) -> u64 {
+    c.load(Ordering::Relaxed)
+}

@@ -2,13 +2,14 @@
 //! seed plans; every plan that validates builds a [`Generator`] and runs a few hundred
 //! cycles with finite outputs and the CoM near the plan's supports.
 
-use crate::findings::{violated, Finding};
+use crate::findings::{self, violated, Finding};
 use crate::input::Input;
 use multicontact_com::generator::limb::Limb;
 use multicontact_com::generator::params::Params;
 use multicontact_com::generator::plan::{Plan, PlanError, DEFAULT_PLAN_TOML, PLAN_LEVEL};
 use multicontact_com::generator::{Generator, Output, StepInput};
 use std::borrow::Cow;
+use std::sync::atomic::AtomicU64;
 
 /// Longest error message accepted \[bytes\] (see [`crate::host::MAX_MESSAGE_BYTES`]).
 pub const MAX_ERROR_BYTES: usize = crate::host::MAX_MESSAGE_BYTES;
@@ -283,17 +284,117 @@ pub fn edited(inp: &mut Input<'_>) -> String {
     s
 }
 
-/// The plan text of an input: structured edits when it starts with 0xFF (never the first
-/// byte of UTF-8 text), else the bytes as text.
+/// Map the `k`-th number of `line` through `f` (shortest round-trip form).
+fn map_number(line: &str, k: usize, f: impl Fn(f64) -> f64) -> Option<String> {
+    let mut nums = Vec::new();
+    let b = line.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        if b[i].is_ascii_digit() || (b[i] == b'-' && b.get(i + 1).is_some_and(u8::is_ascii_digit)) {
+            let s = i;
+            i += 1;
+            while i < b.len() && (b[i].is_ascii_digit() || matches!(b[i], b'.' | b'e' | b'E' | b'-' | b'+')) {
+                i += 1;
+            }
+            nums.push((s, i));
+        } else {
+            i += 1;
+        }
+    }
+    let (s, e) = *nums.get(k % nums.len().max(1))?;
+    let v: f64 = line[s..e].parse().ok()?;
+    Some(format!("{}{:?}{}", &line[..s], f(v), &line[e..]))
+}
+
+/// Gentle edits of a base plan that mostly keep it valid (byte 0: which base, then up to 32
+/// edits): durations, heights, positions, normals and polygons scaled or shifted a little,
+/// phases repeated. They reach the generator with unusual but accepted plans (short or long
+/// phases, steps near the length limits, tilted contacts, many phases).
+pub fn gentle(inp: &mut Input<'_>) -> String {
+    const SCALE: [f64; 10] = [0.5, 0.9, 0.99, 1.01, 1.1, 2.0, 0.1, 10.0, 0.001, 3.0];
+    const SHIFT: [f64; 8] = [0.05, -0.05, 0.3, -0.3, 0.7, -0.7, 1.4, -1.4];
+    let base = base_plan(inp.below(SEED_PLANS.len() + 1));
+    let mut lines: Vec<String> = base.lines().map(str::to_string).collect();
+    let editable: Vec<usize> = (0..lines.len())
+        .filter(|&i| {
+            lines[i].contains('=') && !lines[i].trim_start().starts_with('#') && !lines[i].contains("ratio")
+        })
+        .collect();
+    if editable.is_empty() {
+        return base.to_string();
+    }
+    for _ in 0..32 {
+        if inp.is_empty() {
+            break;
+        }
+        let at = editable[inp.below(editable.len())];
+        let k = inp.below(8);
+        let op = inp.byte();
+        let edited = match op % 4 {
+            0 | 1 => {
+                let c = SCALE[inp.below(SCALE.len())];
+                map_number(&lines[at], k, |v| v * c)
+            }
+            2 => {
+                let d = SHIFT[inp.below(SHIFT.len())];
+                map_number(&lines[at], k, |v| v + d)
+            }
+            _ => {
+                // Repeat the phases from a `[[phase]]` header on (more phases, same shape).
+                let from = (0..=at)
+                    .rev()
+                    .find(|&i| lines[i].starts_with("[[phase]]"))
+                    .unwrap_or(at);
+                let to = (from + 1..lines.len())
+                    .find(|&i| lines[i].starts_with("[[phase]]"))
+                    .unwrap_or(lines.len());
+                let block: Vec<String> = lines[from..to].to_vec();
+                for _ in 0..1 + inp.below(16) {
+                    lines.extend(block.iter().cloned());
+                }
+                None
+            }
+        };
+        if let Some(l) = edited {
+            // Every identical line changes with it: a limb in contact over consecutive
+            // phases keeps its position, so its `position` lines move together.
+            let old = lines[at].clone();
+            for line in lines.iter_mut().filter(|x| **x == old) {
+                line.clone_from(&l);
+            }
+        }
+    }
+    let mut s = lines.join("\n");
+    s.push('\n');
+    s
+}
+
+/// The plan text of an input: structured edits when it starts with 0xFF, gentle edits with
+/// 0xFE (neither is the first byte of UTF-8 text), else the bytes as text.
 pub fn text_of(data: &[u8]) -> Cow<'_, str> {
     match data.split_first() {
         Some((0xFF, rest)) => Cow::Owned(edited(&mut Input::new(rest))),
+        Some((0xFE, rest)) => Cow::Owned(gentle(&mut Input::new(rest))),
         _ => String::from_utf8_lossy(data),
     }
 }
 
+/// Plans accepted by `Plan::from_toml_str`.
+pub static ACCEPTED: AtomicU64 = AtomicU64::new(0);
+/// Accepted plans a generator was built from (and run).
+pub static RUN: AtomicU64 = AtomicU64::new(0);
+
+fn report() -> String {
+    format!(
+        "plan: {} plans accepted, {} of them built a generator and ran {CYCLES} cycles",
+        findings::get(&ACCEPTED),
+        findings::get(&RUN)
+    )
+}
+
 /// The fuzz target.
 pub fn run(data: &[u8]) {
+    findings::report_at_exit(report);
     check_plan_text(&text_of(data));
 }
 
@@ -302,6 +403,7 @@ pub fn check_plan_text(text: &str) {
     match Plan::from_toml_str(text) {
         Err(e) => check_error(&e, text),
         Ok(plan) => {
+            findings::count(&ACCEPTED);
             if let Err(e) = plan.validate() {
                 panic!("a parsed plan fails Plan::validate: {e}");
             }
@@ -422,6 +524,7 @@ pub fn run_generator(plan: Plan, sensing: bool) {
             return;
         }
     };
+    findings::count(&RUN);
     let mut input = StepInput {
         contact_sensing: sensing,
         ..StepInput::default()

@@ -15,6 +15,7 @@ use multicontact_com::fmi::functions as f;
 use multicontact_com::fmi::instance::Instance;
 use multicontact_com::fmi::state::State;
 use std::ptr::null_mut;
+use std::sync::atomic::AtomicU64;
 
 /// Control period of the default parameters \[s\].
 pub const DT: f64 = 0.005;
@@ -136,6 +137,7 @@ impl Fixture {
                 s.fingerprint() == self.reference,
                 "a refused state changed the run"
             );
+            crate::findings::count(&REFUSED);
             return true;
         }
         assert!(!st.is_null(), "fmi2DeSerializeFMUstate OK without a state");
@@ -143,6 +145,7 @@ impl Fixture {
         s.done("fmi2SetFMUstate", set);
         let mut usable = true;
         if set == fmi2Status_fmi2OK {
+            crate::findings::count(&SET);
             crate::findings::set_forged(reframed);
             let state = s.state();
             if stuck(state) {
@@ -242,8 +245,22 @@ thread_local! {
     static FIXTURE: std::cell::RefCell<Option<Fixture>> = const { std::cell::RefCell::new(None) };
 }
 
+/// Inputs whose state was refused / accepted and set.
+pub static REFUSED: AtomicU64 = AtomicU64::new(0);
+/// Accepted and set.
+pub static SET: AtomicU64 = AtomicU64::new(0);
+
+fn report() -> String {
+    format!(
+        "fmu_state: {} states refused (the instance stepped on bit-identically), {} accepted and set",
+        crate::findings::get(&REFUSED),
+        crate::findings::get(&SET)
+    )
+}
+
 /// The fuzz target.
 pub fn run(data: &[u8]) {
+    crate::findings::report_at_exit(report);
     FIXTURE.with(|fx| {
         let mut fx = fx.borrow_mut();
         let usable = fx.get_or_insert_with(Fixture::new).run(data);

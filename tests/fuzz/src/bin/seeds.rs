@@ -21,9 +21,14 @@ fn main() {
         write(&plan, &format!("seed_{k}"), p.as_bytes());
     }
     write(&plan, "default_plan", DEFAULT_PLAN_TOML.as_bytes());
-    // Structured edits (0xFF, base plan, edits) of every base.
+    // Structured edits (0xFF, base plan, edits) and gentle ones (0xFE) of every base.
     for k in 0..=SEED_PLANS.len() as u8 {
         write(&plan, &format!("edit_{k}"), &[0xFF, k, 3, 0, 1, 7, 9, 2, 0]);
+        write(
+            &plan,
+            &format!("gentle_{k}"),
+            &[0xFE, k, 1, 0, 0, 4, 2, 1, 2, 3, 3, 0, 3, 2],
+        );
     }
 
     // States at several times of the default walk (flag byte 0: reframed, 1 cycle): standing,
