@@ -13,7 +13,7 @@
 //! One `fmi2DoStep` runs at most [`MAX_CYCLES_PER_CALL`] control cycles here (larger
 //! accepted steps are skipped and counted: issue 11 §2 bounds them in the product).
 
-use crate::findings::{self, violated, Finding};
+use crate::findings::{self, violated, Finding, Taint};
 use crate::host::{check_status, resources_uri, Slave, Vrs, CATEGORIES};
 use crate::input::Input;
 use crate::plans;
@@ -102,9 +102,10 @@ fn stuck(st: State) -> bool {
 struct Run {
     s: Slave,
     states: [fmi2FMUstate; SLOTS],
-    /// Which states hold a model decoded from bytes mutated behind a recomputed frame.
-    forged: [bool; SLOTS],
-    blobs: Vec<Vec<u8>>,
+    /// What each state holds that a known finding needs (forged bytes, unphysical values).
+    taint: [Taint; SLOTS],
+    /// Serialized states and their taint.
+    blobs: Vec<(Vec<u8>, Taint)>,
     /// C strings handed to the FMU in the current call.
     keep: Vec<CString>,
 }
@@ -299,23 +300,23 @@ impl Run {
                 let st = unsafe { f::fmi2GetFMUstate(c, &mut self.states[k]) };
                 if st == fmi2Status_fmi2OK {
                     assert!(!self.states[k].is_null(), "fmi2GetFMUstate OK without a state");
-                    self.forged[k] = findings::forged();
+                    self.taint[k] = findings::taint();
                 }
                 ("fmi2GetFMUstate", st)
             }
             19 | 20 => {
-                let (p, forged) = match inp.byte() % 16 {
-                    0 => (null_mut(), false),
-                    1 => (foreign().cast(), false),
+                let (p, taint) = match inp.byte() % 16 {
+                    0 => (null_mut(), Taint::default()),
+                    1 => (foreign().cast(), Taint::default()),
                     _ => {
                         let k = inp.below(SLOTS);
-                        (self.states[k], self.forged[k])
+                        (self.states[k], self.taint[k])
                     }
                 };
                 let st = unsafe { f::fmi2SetFMUstate(c, p) };
                 self.s.done("fmi2SetFMUstate", st);
                 if st == fmi2Status_fmi2OK {
-                    findings::set_forged(forged);
+                    findings::set_taint(taint);
                     let state = self.s.state();
                     if stuck(state) {
                         violated(
@@ -409,7 +410,7 @@ impl Run {
                 let st = unsafe { f::fmi2Reset(c) };
                 if st == fmi2Status_fmi2OK {
                     // Every value is back at its start value.
-                    findings::set_unphysical(false);
+                    findings::set_taint(Taint::default());
                 }
                 ("fmi2Reset", st)
             }
@@ -568,7 +569,8 @@ impl Run {
 
     fn serialize(&mut self, inp: &mut Input<'_>, before: (State, Vec<u64>)) {
         let c = self.c();
-        let p = self.states[inp.below(SLOTS)];
+        let k = inp.below(SLOTS);
+        let (p, taint) = (self.states[k], self.taint[k]);
         let mut size = 0usize;
         // SAFETY: live instance; out-pointer valid or NULL.
         let null_size = inp.one_in(16);
@@ -595,15 +597,15 @@ impl Run {
             if self.blobs.len() >= SLOTS {
                 self.blobs.remove(0);
             }
-            self.blobs.push(buf);
+            self.blobs.push((buf, taint));
         }
         self.after("fmi2SerializeFMUstate", st, before);
     }
 
     fn deserialize(&mut self, inp: &mut Input<'_>, before: (State, Vec<u64>)) {
         let c = self.c();
-        let mut b = match self.blobs.len() {
-            0 => Vec::new(),
+        let (mut b, mut taint) = match self.blobs.len() {
+            0 => (Vec::new(), Taint::default()),
             n => self.blobs[inp.below(n)].clone(),
         };
         let mode = inp.byte() % 8;
@@ -625,13 +627,13 @@ impl Run {
                 b = inp.take(n).to_vec();
             }
         }
-        let forged = mode == 5;
+        taint.forged |= mode == 5;
         let k = inp.below(SLOTS);
         let old = self.states[k];
         // SAFETY: a buffer of `b.len()` bytes; the slot is NULL or a state of this FMU.
         let st = unsafe { f::fmi2DeSerializeFMUstate(c, b.as_ptr().cast(), b.len(), &mut self.states[k]) };
         if st == fmi2Status_fmi2OK {
-            self.forged[k] = forged;
+            self.taint[k] = taint;
         } else {
             assert_eq!(
                 self.states[k], old,
@@ -644,8 +646,12 @@ impl Run {
     fn finish(mut self) {
         let c = self.c();
         if stuck(self.s.state()) {
-            // A known finding: nothing but fmi2FreeInstance is answered (the states leak).
-            findings::set_forged(false);
+            // A known finding: nothing but fmi2FreeInstance is answered.
+            for p in &mut self.states {
+                // SAFETY: states of this FMU that it no longer frees.
+                unsafe { crate::host::drop_stuck_state(p) };
+            }
+            findings::set_taint(Taint::default());
             return;
         }
         for k in 0..SLOTS {
@@ -662,7 +668,7 @@ impl Run {
             }
         }
         self.s.drain();
-        findings::set_forged(false);
+        findings::set_taint(Taint::default());
         // Dropping the slave frees the instance and checks its last messages.
     }
 }
@@ -758,12 +764,11 @@ pub fn run(data: &[u8]) {
     findings::report_at_exit(report);
     let mut inp = Input::new(data);
     let Some(s) = instantiate(&mut inp) else { return };
-    findings::set_forged(false);
-    findings::set_unphysical(false);
+    findings::set_taint(Taint::default());
     let mut run = Run {
         s,
         states: [null_mut(); SLOTS],
-        forged: [false; SLOTS],
+        taint: [Taint::default(); SLOTS],
         blobs: Vec::new(),
         keep: Vec::new(),
     };

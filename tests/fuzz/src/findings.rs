@@ -116,29 +116,53 @@ pub const KNOWN: &[Known] = &[
     },
 ];
 
-thread_local! {
-    static FORGED: Cell<bool> = const { Cell::new(false) };
-    static UNPHYSICAL_SET: Cell<bool> = const { Cell::new(false) };
+/// What the running instance has been given that a known finding needs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Taint {
+    /// It runs a state whose bytes were mutated behind a recomputed frame.
+    pub forged: bool,
+    /// It accepted a value above [`UNPHYSICAL`].
+    pub unphysical: bool,
 }
 
-/// Whether the instance runs a state forged behind a recomputed frame.
+thread_local! {
+    static TAINT: Cell<Taint> = const { Cell::new(Taint { forged: false, unphysical: false }) };
+}
+
+/// The running instance's taint.
+pub fn taint() -> Taint {
+    TAINT.with(Cell::get)
+}
+
+/// Set the running instance's taint (a restored FMU state brings its own).
+pub fn set_taint(t: Taint) {
+    TAINT.with(|c| c.set(t));
+}
+
+/// Whether the instance runs a forged state.
 pub fn forged() -> bool {
-    FORGED.with(Cell::get)
+    taint().forged
 }
 
 /// Mark whether the instance runs a forged state.
 pub fn set_forged(on: bool) {
-    FORGED.with(|f| f.set(on));
+    set_taint(Taint {
+        forged: on,
+        ..taint()
+    });
 }
 
 /// Whether the instance accepted an unphysical value.
 pub fn unphysical() -> bool {
-    UNPHYSICAL_SET.with(Cell::get)
+    taint().unphysical
 }
 
 /// Mark whether the instance accepted an unphysical value.
 pub fn set_unphysical(on: bool) {
-    UNPHYSICAL_SET.with(|f| f.set(on));
+    set_taint(Taint {
+        unphysical: on,
+        ..taint()
+    });
 }
 
 fn applies(w: When) -> bool {

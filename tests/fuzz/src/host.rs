@@ -313,6 +313,21 @@ pub fn resources_uri() -> String {
     format!("file://{}", dir.display())
 }
 
+/// Free an FMU state the FMU no longer frees (`fmi2FreeFMUstate` is refused once an
+/// instance is stuck in `Fatal`/`StepInProgress`, a known finding): without this the state
+/// leaks and LeakSanitizer reports it on every such input.
+///
+/// # Safety
+/// `p` is NULL or a state handed out by this FMU (a `Box<FmuState>` behind the pointer,
+/// `state_slot` in `src/fmi/functions.rs`) and not freed.
+pub unsafe fn drop_stuck_state(p: &mut fmi2FMUstate) {
+    if !p.is_null() {
+        // SAFETY: see above.
+        drop(unsafe { Box::from_raw(p.cast::<multicontact_com::fmi::model::FmuState>()) });
+        *p = std::ptr::null_mut();
+    }
+}
+
 /// A live instance and its log. Dropping it frees the instance.
 pub struct Slave {
     /// The instance (never NULL).

@@ -182,9 +182,11 @@ impl Fixture {
             }
             crate::findings::set_forged(false);
         }
-        // Once stuck, only fmi2FreeInstance is answered: the state leaks, as with any master.
         if usable {
             assert_eq!(unsafe { f::fmi2FreeFMUstate(c, &mut st) }, fmi2Status_fmi2OK);
+        } else {
+            // SAFETY: a state of this FMU that it no longer frees.
+            unsafe { crate::host::drop_stuck_state(&mut st) };
         }
         s.drain();
         usable
@@ -235,8 +237,10 @@ impl Fixture {
 
 impl Drop for Fixture {
     fn drop(&mut self) {
-        // SAFETY: `good` is a state of the live instance (refused, and leaked, once stuck).
-        let _ = unsafe { f::fmi2FreeFMUstate(self.s.c, &mut self.good) };
+        // SAFETY: `good` is a state of the live instance, freed directly once it is stuck.
+        if unsafe { f::fmi2FreeFMUstate(self.s.c, &mut self.good) } != fmi2Status_fmi2OK {
+            unsafe { crate::host::drop_stuck_state(&mut self.good) };
+        }
         let _ = self.s.log_entries();
     }
 }
