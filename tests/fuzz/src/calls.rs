@@ -209,9 +209,7 @@ impl Run {
                 let v: Vec<f64> = vr.iter().map(|_| inp.real()).collect();
                 trace(|| format!("fmi2SetReal {:?} = {v:?}", names(&vr)));
                 let st = unsafe { f::fmi2SetReal(c, vr.as_ptr(), vr.len(), v.as_ptr()) };
-                if st == fmi2Status_fmi2OK
-                    && v.iter().any(|x| x.abs() > findings::UNPHYSICAL && x.is_finite())
-                {
+                if st == fmi2Status_fmi2OK && v.iter().copied().any(findings::is_unphysical) {
                     findings::set_unphysical(true);
                 }
                 ("fmi2SetReal", st)
@@ -561,7 +559,7 @@ impl Run {
         let v: Vec<f64> = v.iter().map(|x| x * k).collect();
         let before = self.s.fingerprint();
         let st = self.s.set_reals(&ins, &v);
-        if st == fmi2Status_fmi2OK && v.iter().any(|x| x.abs() > findings::UNPHYSICAL && x.is_finite()) {
+        if st == fmi2Status_fmi2OK && v.iter().copied().any(findings::is_unphysical) {
             findings::set_unphysical(true);
         }
         self.after("fmi2SetReal", st, before);

@@ -44,13 +44,22 @@ pub enum When {
     /// recomputed frame ([`forged`]).
     Forged,
     /// After `fmi2SetReal` accepted a parameter or input of magnitude above
-    /// [`UNPHYSICAL`] ([`unphysical`]).
+    /// [`UNPHYSICAL`] or below [`UNPHYSICAL_SMALL`] ([`unphysical`]).
     Unphysical,
 }
 
 /// Magnitude above which no parameter or input of this FMU is physical (forces of a
 /// 65 kg robot are below 10⁴ N, lengths below 10³ m, times below 3600 s).
 pub const UNPHYSICAL: f64 = 1e4;
+/// Magnitude below which no non-zero parameter or input is physical (a gravity, mass or
+/// speed of 10⁻⁶ SI units).
+pub const UNPHYSICAL_SMALL: f64 = 1e-6;
+
+/// Whether `x` is outside every physical range of this FMU's parameters and inputs
+/// (finite values only: NaN and infinities are refused by the core).
+pub fn is_unphysical(x: f64) -> bool {
+    x.is_finite() && (x.abs() > UNPHYSICAL || (x != 0.0 && x.abs() < UNPHYSICAL_SMALL))
+}
 
 /// A reported, not yet fixed finding.
 pub struct Known {
@@ -94,7 +103,7 @@ pub const KNOWN: &[Known] = &[
         finding: Finding::NonFiniteAfterOk,
         when: When::Unphysical,
         test: "tests/issue_unphysical_inputs_accepted.rs",
-        what: "issue 11 §1: parameters and inputs have no physical range (modification.nextLandingOffset = -1e308 is accepted, fmi2DoStep then returns fmi2OK with NaN outputs)",
+        what: "issue 11 §1: parameters and inputs have no physical range (modification.nextLandingOffset = -1e308 or gravity = 2.2e-308 are accepted, fmi2DoStep then returns fmi2OK with NaN outputs)",
     },
     Known {
         finding: Finding::LongMessage,
@@ -121,7 +130,7 @@ pub const KNOWN: &[Known] = &[
 pub struct Taint {
     /// It runs a state whose bytes were mutated behind a recomputed frame.
     pub forged: bool,
-    /// It accepted a value above [`UNPHYSICAL`].
+    /// It accepted a value of a magnitude no parameter or input has ([`is_unphysical`]).
     pub unphysical: bool,
 }
 
