@@ -90,14 +90,13 @@ fn fmu_binary() -> PathBuf {
 }
 
 /// The cdylib cargo built with the host toolchain for this test run
-/// (`<target>/<profile>/libmulticontact_com.so`, beside this test's `deps/`).
+/// (`<target>/<profile>/deps/libmulticontact_com.so`, beside this test's executable). Cargo
+/// copies it up to `<target>/<profile>/` only for `cargo build`, not when the library is
+/// built as the tests' dependency (a clean clone running only `cargo test` has no copy).
 fn native_cdylib() -> PathBuf {
     let exe = std::env::current_exe().expect("test executable path");
-    let profile_dir = exe
-        .parent()
-        .and_then(|deps| deps.parent())
-        .expect("test executable in <target>/<profile>/deps");
-    let so = profile_dir.join("libmulticontact_com.so");
+    let deps = exe.parent().expect("test executable in <target>/<profile>/deps");
+    let so = deps.join("libmulticontact_com.so");
     assert!(
         so.is_file(),
         "{} not found: cargo builds the cdylib with the tests",

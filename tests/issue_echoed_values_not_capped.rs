@@ -5,8 +5,8 @@
 //! (`MAX_MESSAGE_BYTES` in tests/fuzz/src/host.rs); the issue asks for echoed values cut at
 //! about 200 characters, then "… (N bytes)".
 //!
-//! Fix (product): one helper in the FMI layer that quotes a value capped (and one in the
-//! plan reader for TOML keys), used by every message that echoes a master's value.
+//! Fixed: `generator::echo` (one helper, used by the FMI layer too) and `echo_quoted` for
+//! the TOML parser's messages cap every echoed value at 200 characters.
 
 mod fmu_support;
 use fmu_support::{Fmu, Slave, ERROR, OK};
@@ -31,7 +31,6 @@ fn longest(s: &Slave) -> (usize, String) {
 }
 
 #[test]
-#[ignore = "open: issue 11 §3, echoed values are not capped"]
 fn a_long_plan_path_is_not_echoed_whole() {
     let s = ready("path");
     s.clear_logs();
@@ -41,7 +40,6 @@ fn a_long_plan_path_is_not_echoed_whole() {
 }
 
 #[test]
-#[ignore = "open: issue 11 §3, echoed values are not capped"]
 fn a_long_unknown_toml_key_is_not_echoed_whole() {
     let s = ready("key");
     s.clear_logs();
@@ -52,7 +50,6 @@ fn a_long_unknown_toml_key_is_not_echoed_whole() {
 }
 
 #[test]
-#[ignore = "open: issue 11 §3, echoed values are not capped"]
 fn a_long_resource_uri_is_not_echoed_whole() {
     let fmu = Fmu::get();
     let uri = format!("http://{}", "r".repeat(LONG));
@@ -70,7 +67,6 @@ fn a_long_resource_uri_is_not_echoed_whole() {
 }
 
 #[test]
-#[ignore = "open: issue 11 §3, echoed values are not capped"]
 fn a_long_guid_in_a_serialized_state_is_not_echoed_whole() {
     let mut s = ready("guid");
     assert_eq!(s.step(0.005), OK);

@@ -3,13 +3,12 @@
 //! enum (an `int`), which the bindings hand over as `u32`, and the message prints the
 //! unsigned value. A master that passed -1 should read -1.
 //!
-//! Fix (product, `src/fmi/instance.rs` `Instance::new`): print `args.fmu_type as i32`.
+//! Fixed: `fmuType` is printed as the signed number the master passed.
 
 mod fmu_support;
 use fmu_support::{Fmu, Slave};
 
 #[test]
-#[ignore = "open: issue 11 §3, fmuType is printed as an unsigned number"]
 fn a_negative_fmu_type_is_printed_as_given() {
     let fmu = Fmu::get();
     let res = fmu.resources_uri();

@@ -11,13 +11,12 @@
 //! * a phase index beyond the plan: the next `fmi2DoStep` panics (index out of bounds in
 //!   `Schedule::contact_normal`), caught by the boundary, instance in `Error`.
 //!
-//! Fix (product, `src/fmi/instance.rs` `deserialize_fmu_state` and the `Deserialize` of
-//! `Generator` in `src/generator/state.rs`): check the decoded model before handing it
-//! out: a call-sequence state the FMU enters by itself (never `StepInProgress`,
-//! `StepCanceled`, `Fatal`), a generator exactly when the state needs one, parameters and
-//! plan through `Params::validate` / `Plan::validate`, every index (phase, swing phase,
-//! window hints, ring-buffer positions, vertex counts) in range, every real finite; refuse
-//! with fmi2Error naming the field.
+//! Fixed: `Model::check_restored` (`src/fmi/model.rs`) and `Generator::check_restored`
+//! (`src/generator/state.rs`) check the decoded model before `fmi2DeSerializeFMUstate` hands
+//! it out: a call-sequence state the FMU enters by itself, a generator exactly when the
+//! state needs one, every real finite (naming the field), parameters and plan valid, every
+//! phase index and window size consistent, and one trial cycle on a copy that steps to
+//! finite outputs without an error or a panic.
 //!
 //! The tests edit real states at positions checked against the instance's own values (the
 //! header layout is the one `src/fmi/snapshot.rs` documents), so a layout change fails
@@ -91,7 +90,6 @@ fn accepted_consequence(s: &mut Slave, b: &[u8], t: f64) -> Option<String> {
 }
 
 #[test]
-#[ignore = "open: fmi2DeSerializeFMUstate does not check the decoded model (fuzz finding, see the module doc)"]
 fn a_state_in_a_state_the_fmu_never_enters_by_itself_is_refused() {
     let mut s = walked_slave("never-entered", 300);
     let guid = s.fmu.md.guid.clone();
@@ -114,7 +112,6 @@ fn a_state_in_a_state_the_fmu_never_enters_by_itself_is_refused() {
 }
 
 #[test]
-#[ignore = "open: fmi2DeSerializeFMUstate does not check the decoded model (fuzz finding, see the module doc)"]
 fn a_step_complete_state_without_a_generator_is_refused() {
     let fresh = Slave::new(Fmu::get(), "fresh", false);
     let guid = fresh.fmu.md.guid.clone();
@@ -130,13 +127,12 @@ fn a_step_complete_state_without_a_generator_is_refused() {
 }
 
 #[test]
-#[ignore = "open: fmi2DeSerializeFMUstate does not check the decoded model (fuzz finding, see the module doc)"]
 fn a_state_with_a_nan_output_is_refused() {
     let mut s = walked_slave("nan", 300);
     let mut b = state_bytes(&s);
     // The model ends with the generator's output (its last value: rightHand.moment.z), then
-    // stale (1 byte), lastSuccessfulTime (8), terminated (1), computeTime (8).
-    let z = b.len() - 18 - 8;
+    // stale (1 byte), lastSuccessfulTime (8), terminated (1).
+    let z = b.len() - 10 - 8;
     let moment_z = s.real("rightHand.moment.z");
     assert_eq!(
         b[z..z + 8],
@@ -189,7 +185,6 @@ fn phase_index_at(b: &[u8], cycle: u64, phase: u8) -> usize {
 }
 
 #[test]
-#[ignore = "open: fmi2DeSerializeFMUstate does not check the decoded model (fuzz finding, see the module doc)"]
 fn a_state_with_a_phase_beyond_the_plan_is_refused() {
     let mut s = walked_slave("phase", 300);
     let mut b = state_bytes(&s);

@@ -12,13 +12,12 @@
 //! An accepted value must keep every output finite (refused naming the variable and its
 //! range, or clamped and logged, as the issue says).
 //!
-//! Fix (product, issue 11 §1): ranges for every parameter and input, checked in the core.
+//! Fixed (issue 11 §1): every parameter and input has a range checked in the core.
 
 mod fmu_support;
 use fmu_support::{Fmu, Slave, OK};
 
 #[test]
-#[ignore = "open: issue 11 §1, inputs have no physical range"]
 fn a_huge_landing_offset_never_gives_nan_with_ok() {
     let mut s = Slave::new(Fmu::get(), "offset", false);
     s.init(0.0);
@@ -38,7 +37,6 @@ fn a_huge_landing_offset_never_gives_nan_with_ok() {
 }
 
 #[test]
-#[ignore = "open: issue 11 §1, parameters have no physical range"]
 fn a_vanishing_gravity_is_refused_or_stays_finite() {
     // Standing on four limbs (the first phase of the fuzzer's trot seed plan).
     let plan = "initial_com_height = 0.6

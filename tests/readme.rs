@@ -10,7 +10,9 @@ fn readme() -> String {
 }
 
 fn section<'a>(text: &'a str, heading: &str) -> &'a str {
-    let start = text.find(heading).unwrap_or_else(|| panic!("README has no `{heading}`"));
+    let start = text
+        .find(heading)
+        .unwrap_or_else(|| panic!("README has no `{heading}`"));
     let rest = &text[start + heading.len()..];
     &rest[..rest.find("\n#").unwrap_or(rest.len())]
 }
@@ -25,7 +27,9 @@ fn parts(name: &str) -> Vec<String> {
     if p.len() > 1 && ["x", "y", "z"].contains(p.last().unwrap()) {
         p.pop();
     }
-    p.iter().map(|s| s.split('[').next().unwrap().to_string()).collect()
+    p.iter()
+        .map(|s| s.split('[').next().unwrap().to_string())
+        .collect()
 }
 
 #[test]

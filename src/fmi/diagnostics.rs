@@ -58,7 +58,7 @@ impl Warnings {
                 self.pulling[i] = true;
                 logger.warning_with(|| {
                     format!(
-                        "t = {} s: the measured normal force of `{}` is {:.1} N, pulling on its surface (e.g. a toe \
+                        "t = {:?} s: the measured normal force of `{}` is {:?} N, pulling on its surface (e.g. a toe \
                          scraping the side of a block): taken as not in contact",
                         o.time,
                         l.fmi_name(),
@@ -71,7 +71,7 @@ impl Warnings {
         if clamped && !self.clamping {
             logger.warning_with(|| {
                 format!(
-                    "t = {} s: input `modification.nextLandingOffset` is outside its range (horizontal norm <= \
+                    "t = {:?} s: input `modification.nextLandingOffset` is outside its range (horizontal norm <= \
                      {MAX_LANDING_OFFSET} m, |z| <= {MAX_LANDING_RISE} m) and is clamped to it",
                     o.time
                 )
@@ -88,8 +88,8 @@ impl Warnings {
                     .map(|l| l.fmi_name())
                     .collect();
                 let mut msg = format!(
-                    "t = {} s: phase {} ended at its maximum duration without the contact of {} (planned end {} s, \
-                     extended to {} s); missedContacts = {}",
+                    "t = {:?} s: phase {} ended at its maximum duration without the contact of {} (planned end {:?} s, \
+                     extended to {:?} s); missedContacts = {}",
                     o.time,
                     m.phase,
                     limbs.join(", "),

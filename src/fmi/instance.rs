@@ -289,7 +289,7 @@ impl Instance {
         let phases = m.generator.as_ref().map_or(0, |g| g.plan().phases.len());
         self.logger.event(|| {
             format!(
-                "fmi2ExitInitializationMode: generator ready, plan of {phases} phases, t = {} s",
+                "fmi2ExitInitializationMode: generator ready, plan of {phases} phases, t = {:?} s",
                 self.model.time
             )
         });
@@ -322,7 +322,7 @@ impl Instance {
     pub fn terminate(&mut self) -> Status {
         self.model.state = State::Terminated;
         self.logger
-            .event(|| format!("fmi2Terminate at t = {} s", self.model.time));
+            .event(|| format!("fmi2Terminate at t = {:?} s", self.model.time));
         Status::Ok
     }
 
@@ -648,7 +648,7 @@ impl Instance {
         self.model.plan = text;
         self.logger.event(|| {
             format!(
-                "fmi2SetString: replanned at t = {} s from {source}",
+                "fmi2SetString: replanned at t = {:?} s from {source}",
                 self.model.time
             )
         });
@@ -714,7 +714,7 @@ impl Instance {
                     if log_events && o.phase != before {
                         let (phase, time) = (o.phase, o.time);
                         self.logger
-                            .event(|| format!("t = {time} s: phase {before} -> {phase}"));
+                            .event(|| format!("t = {time:?} s: phase {before} -> {phase}"));
                     }
                     self.warnings
                         .after_cycle(&self.logger, o, input.contact_sensing, threshold);
@@ -744,7 +744,7 @@ impl Instance {
             Status::Discard,
             Category::StatusError,
             &format!(
-                "fmi2DoStep: control cycle at t = {} s failed: {e}; the step stopped there (see fmi2LastSuccessfulTime)",
+                "fmi2DoStep: control cycle at t = {:?} s failed: {e}; the step stopped there (see fmi2LastSuccessfulTime)",
                 self.model.last_successful_time
             ),
         );
@@ -893,7 +893,12 @@ impl Instance {
             (Ok(b), Ok(s)) => (b, s),
             (Err(e), _) | (_, Err(e)) => return self.fail(call, e),
         };
-        match snapshot::decode::<Model>(model_description::guid_of_built_in(), bytes) {
+        let decoded = snapshot::decode::<Model>(model_description::guid_of_built_in(), bytes).and_then(|m| {
+            m.check_restored()
+                .map(|()| m)
+                .map_err(|e| format!("serialized FMU state refused: {e}"))
+        });
+        match decoded {
             Ok(model) => {
                 *slot = Some(Box::new(FmuState::new(model)));
                 Status::Ok

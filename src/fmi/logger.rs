@@ -41,8 +41,7 @@ impl Status {
 
 /// Longest message passed to the master's logger \[bytes\].
 pub const MAX_MESSAGE: usize = 4096;
-/// Longest value echoed into a message \[characters\].
-pub const MAX_ECHO: usize = 200;
+pub use crate::generator::{echo, MAX_ECHO};
 
 /// The longest prefix of `s` of at most `n` bytes that ends on a character boundary.
 fn prefix(s: &str, n: usize) -> &str {
@@ -51,15 +50,6 @@ fn prefix(s: &str, n: usize) -> &str {
         end -= 1;
     }
     &s[..end]
-}
-
-/// A value for a message: as is up to [`MAX_ECHO`] characters, else its start and its
-/// length (a refused 10 MB string is not echoed whole).
-pub fn echo(s: &str) -> std::borrow::Cow<'_, str> {
-    match s.char_indices().nth(MAX_ECHO) {
-        None => std::borrow::Cow::Borrowed(s),
-        Some((i, _)) => std::borrow::Cow::Owned(format!("{}… ({} bytes)", &s[..i], s.len())),
-    }
 }
 
 /// A log category.

@@ -61,6 +61,54 @@ impl Model {
     pub fn generator(&self) -> Option<&Generator> {
         self.generator.as_ref()
     }
+
+    /// Check a model decoded from a serialized FMU state is one this FMU can be in (the
+    /// frame's CRC only catches damage after framing): a call-sequence state the FMU enters
+    /// by itself, a generator exactly where the state needs one and consistent
+    /// ([`Generator::check_restored`]), every real finite, the parameter buffer valid, and
+    /// the generator stepping one cycle to finite outputs without an error or a panic (on a
+    /// copy). The error names what is wrong.
+    pub fn check_restored(&self) -> Result<(), String> {
+        use State::*;
+        if !matches!(
+            self.state,
+            Instantiated | InitializationMode | StepComplete | StepFailed | Terminated | Error
+        ) {
+            return Err(format!(
+                "the state is in call-sequence state {:?}, which this FMU never saves",
+                self.state
+            ));
+        }
+        let needs_generator = matches!(self.state, StepComplete | StepFailed | Terminated);
+        if needs_generator && self.generator.is_none() {
+            return Err(format!("the state is in {:?} but holds no generator", self.state));
+        }
+        if let Some(field) = crate::generator::first_non_finite(self) {
+            return Err(format!("field `{field}` is not finite"));
+        }
+        self.params
+            .to_params()
+            .map_err(|e| format!("its parameters are invalid: {e}"))?;
+        if let Some(g) = &self.generator {
+            g.check_restored()
+                .map_err(|e| format!("its generator is inconsistent: {e}"))?;
+            let mut trial = g.clone();
+            let input = crate::generator::StepInput::default();
+            let stepped =
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| trial.step(&input).map(|_| ())));
+            match stepped {
+                Ok(Ok(())) => {}
+                Ok(Err(e)) => return Err(format!("its generator does not step: {e}")),
+                Err(_) => return Err("its generator does not step (internal inconsistency)".to_string()),
+            }
+            // The whole stepped generator, not only its output: a state that steps into a
+            // non-finite field could not be saved again.
+            if let Some(field) = crate::generator::first_non_finite(&trial) {
+                return Err(format!("its generator steps to a non-finite value `{field}`"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// An FMU state (`fmi2FMUstate` points to one).

@@ -96,7 +96,7 @@ pub fn decode<T: DeserializeOwned>(guid: &str, bytes: &[u8]) -> Result<T, String
     if de.header.guid != guid {
         return Err(format!(
             "serialized FMU state is from FMU GUID `{}`, this is `{guid}`",
-            de.header.guid
+            crate::generator::echo(&de.header.guid)
         ));
     }
     Ok(de.model)

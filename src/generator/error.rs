@@ -4,6 +4,37 @@
 
 use super::params::ParamError;
 use super::plan::PlanError;
+use std::borrow::Cow;
+
+/// Longest value echoed into a message \[characters\].
+pub const MAX_ECHO: usize = 200;
+
+/// A value for a message: as is up to [`MAX_ECHO`] characters, else its start and its
+/// length (a refused 10 MB string is not echoed whole).
+pub fn echo(s: &str) -> Cow<'_, str> {
+    match s.char_indices().nth(MAX_ECHO) {
+        None => Cow::Borrowed(s),
+        Some((i, _)) => Cow::Owned(format!("{}… ({} bytes)", &s[..i], s.len())),
+    }
+}
+
+/// A message with every `backticked` span echoed as [`echo`] does: how a message of
+/// another crate (the TOML parser's "unknown field `…`") is kept short.
+pub fn echo_quoted(message: &str) -> Cow<'_, str> {
+    let mut parts = message.split('`');
+    if !message.split('`').any(|p| p.chars().nth(MAX_ECHO).is_some()) {
+        return Cow::Borrowed(message);
+    }
+    let mut out = String::with_capacity(message.len().min(4 * MAX_ECHO));
+    if let Some(first) = parts.next() {
+        out.push_str(&echo(first));
+    }
+    for p in parts {
+        out.push('`');
+        out.push_str(&echo(p));
+    }
+    Cow::Owned(out)
+}
 
 /// Why the generator could not be built or a plan could not be accepted.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -13,7 +13,7 @@ use nalgebra::Vector3;
 
 /// Shortest transfer time left when a swing is re-planned mid-phase \[s\].
 pub const MIN_TRANSFER_TIME: f64 = 0.15;
-const NO_PHASE: usize = usize::MAX;
+pub(super) const NO_PHASE: usize = usize::MAX;
 
 /// The swing stage: one segment per limb, the phase it was planned for, and the references.
 #[derive(Clone, Debug, PartialEq)]

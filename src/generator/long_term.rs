@@ -99,6 +99,19 @@ impl LongTerm {
         lt
     }
 
+    /// Whether the storage is that of [`LongTerm::new`] for `f` (a decoded FMU state is
+    /// checked with it): the sizes, the ring position and the period.
+    pub fn is_sized_for(&self, f: usize) -> bool {
+        let n = 2 * f + 1;
+        self.f == f
+            && self.n == n
+            && self.nodes.len() == 2 * n
+            && self.coefs.len() == 2 * n
+            && self.head < n
+            && self.dt.is_finite()
+            && self.dt > 0.0
+    }
+
     /// Ring position of window node `i` ∈ −F..=F.
     #[inline]
     fn pos(&self, i: isize) -> usize {

@@ -47,12 +47,13 @@ mod window;
 pub mod wrench;
 
 pub use contact_timing::MissedContact;
-pub use error::{GeneratorError, StepError};
+pub use error::{echo, echo_quoted, GeneratorError, StepError, MAX_ECHO};
 pub use height_offset::HEIGHT_BLEND_TIME;
 pub use input::{Modification, StepInput, MAX_HEIGHT_OFFSET, MAX_LANDING_OFFSET, MAX_LANDING_RISE};
 pub use limb_refs::MIN_TRANSFER_TIME;
 pub use output::{LimbOutput, Notices, Output};
 pub use schedule::PARK_HEIGHT;
+pub use state::first_non_finite;
 
 use contact_timing::ContactTiming;
 use distribution::{DistributionSettings, Distributor};

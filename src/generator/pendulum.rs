@@ -76,7 +76,7 @@ pub(super) fn pendulum(p: &Params, part: &PlanPart, com_z: &[f64; 3]) -> Result<
         out.omega[a] = (gz / h).sqrt();
         if !(out.omega[a] * p.dt <= 1.0) {
             return Err(format!(
-                "ω·ΔT = {:.3} > 1: control period too long for this pendulum",
+                "ω·ΔT = {:?} > 1: control period too long for this pendulum",
                 out.omega[a] * p.dt
             ));
         }
@@ -180,7 +180,7 @@ fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<
                 return Err((
                     t,
                     format!(
-                        "CoM vertical acceleration {:.3} m/s² cancels gravity (g + z̈ must be > 0)",
+                        "CoM vertical acceleration {:?} m/s² cancels gravity (g + z̈ must be > 0)",
                         gz - params.gravity
                     ),
                 ));
@@ -233,7 +233,7 @@ fn check_phase(params: &Params, plan: &Plan, tl: &Timeline, j: usize) -> Result<
                 return Err((
                     ta,
                     format!(
-                        "ω·ΔT = {:.3} > 1: control period too long for this pendulum",
+                        "ω·ΔT = {:?} > 1: control period too long for this pendulum",
                         omega * params.dt
                     ),
                 ));

@@ -149,3 +149,124 @@ impl<'de> Deserialize<'de> for Generator {
         })
     }
 }
+
+/// The first non-finite real in a serializable value, as the path of field names to it
+/// (`output.com_vel[1]`): how a decoded FMU state with a NaN or an infinity is refused
+/// naming the field.
+pub fn first_non_finite<T: Serialize>(value: &T) -> Option<String> {
+    use serde_value::Value;
+    fn walk(v: &Value, path: &mut String) -> bool {
+        let n = path.len();
+        let found = match v {
+            Value::F64(x) => !x.is_finite(),
+            Value::F32(x) => !x.is_finite(),
+            Value::Option(Some(b)) | Value::Newtype(b) => walk(b, path),
+            Value::Seq(items) => items.iter().enumerate().any(|(i, item)| {
+                path.truncate(n);
+                path.push_str(&format!("[{i}]"));
+                walk(item, path)
+            }),
+            Value::Map(m) => m.iter().any(|(k, item)| {
+                path.truncate(n);
+                match k {
+                    Value::String(name) => {
+                        if !path.is_empty() {
+                            path.push('.');
+                        }
+                        path.push_str(name);
+                    }
+                    other => path.push_str(&format!("[{other:?}]")),
+                }
+                walk(item, path)
+            }),
+            _ => false,
+        };
+        if !found {
+            path.truncate(n);
+        }
+        found
+    }
+    let v = serde_value::to_value(value).ok()?;
+    let mut path = String::new();
+    walk(&v, &mut path).then_some(path)
+}
+
+impl Generator {
+    /// Check a generator decoded from an FMU state is one a generator can be in: every real
+    /// finite, parameters and plan valid (the checks of [`Generator::new`]), and every phase
+    /// index and window size consistent with them. A state with a correct frame can still
+    /// have been written by a tool or damaged before framing; this is what refuses it. The
+    /// error names the field.
+    pub fn check_restored(&self) -> Result<(), String> {
+        if let Some(field) = first_non_finite(self) {
+            return Err(format!("generator field `{field}` is not finite"));
+        }
+        self.params.validate().map_err(|e| e.to_string())?;
+        let plan = &self.schedule.plan;
+        plan.validate().map_err(|e| e.to_string())?;
+        plan.check_slopes(self.params.friction, 0)
+            .map_err(|e| e.to_string())?;
+        let phases = plan.phases.len();
+        let tl = self.schedule.timeline.len();
+        let f = self.params.preview_steps;
+        let index = |name: &str, i: usize, n: usize| {
+            if i < n {
+                Ok(())
+            } else {
+                Err(format!("generator field `{name}` = {i} is not below {n}"))
+            }
+        };
+        if tl != phases {
+            return Err(format!("the timeline has {tl} phases, the plan {phases}"));
+        }
+        index("current", self.timing.current, phases)?;
+        index("hint_front", self.window.hint_front, phases)?;
+        index("hint_now", self.window.hint_now, phases)?;
+        for (i, &j) in self.limbs.swing_phase.iter().enumerate() {
+            if j != super::limb_refs::NO_PHASE {
+                index(&format!("swing_phase[{i}]"), j, phases)?;
+            }
+        }
+        if self.window.parts.len() != f + 1 {
+            return Err(format!(
+                "the window has {} nodes, preview_steps = {f} needs {}",
+                self.window.parts.len(),
+                f + 1
+            ));
+        }
+        if !self.window.long.is_sized_for(f) {
+            return Err(format!(
+                "the long-term window is not sized for preview_steps = {f}"
+            ));
+        }
+        // The last modification applied is the difference base of the next one: it must be a
+        // value the input check accepts and the clamp leaves as it is.
+        let last = self.modification.last;
+        let (clamped, changed) = last.clamped_landing_offset();
+        if changed {
+            return Err(format!(
+                "the last modification's landing offset {:?} is outside its clamp range (nearest {:?})",
+                last.next_landing_offset.as_slice(),
+                clamped.as_slice()
+            ));
+        }
+        let input = super::StepInput {
+            modification: last,
+            ..Default::default()
+        };
+        // Not `com_height_offset_range()`: its lower end moves with later landings, so a value
+        // accepted then may lie below it now; below this one the CoM was never above ground.
+        let d = &self.schedule;
+        let lowest = -(d.dynamics.lowest_pendulum + d.raised.abs());
+        input
+            .check((lowest, super::input::MAX_HEIGHT_OFFSET))
+            .map_err(|e| format!("the last modification applied: {e}"))?;
+        if self.output.cycle != self.cycle {
+            return Err(format!(
+                "the output is of cycle {}, the generator at cycle {}",
+                self.output.cycle, self.cycle
+            ));
+        }
+        Ok(())
+    }
+}

@@ -256,3 +256,24 @@ pub fn core_feedback(o: &Output, input: &mut multicontact_com::generator::StepIn
         *w = l.wrench;
     }
 }
+
+/// A serialized FMU state the fuzzer wrote (`tests/regressions/<file>`: its flags byte, then
+/// the state), with its GUID replaced by `guid` and the frame (payload length, CRC-32)
+/// recomputed, as a master writing a state would. A change of the state format fails at the
+/// FMU's version check, loudly.
+pub fn fuzzed_state(file: &str, guid: &str) -> Vec<u8> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/regressions")
+        .join(file);
+    let input = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut b = input[1..].to_vec();
+    assert_eq!(&b[8..16], b"MCCoMFMU", "layout: frame, then the magic");
+    let n = usize::from(b[17]);
+    assert_eq!(n, guid.len(), "layout: a GUID of the same length");
+    b[18..18 + n].copy_from_slice(guid.as_bytes());
+    let len = (b.len() - 8) as u32;
+    b[4..8].copy_from_slice(&len.to_le_bytes());
+    let crc = crc32fast::hash(&b[4..]);
+    b[..4].copy_from_slice(&crc.to_le_bytes());
+    b
+}

@@ -138,7 +138,15 @@ def push(impulse, sensing=True, direction=1.0):
 
 
 def make(task):
-    """Scenario of a sweep task (a dict with ``experiment`` and its parameters)."""
+    """Scenario of a sweep task (a dict with ``experiment`` and its parameters; ``positions``
+    False: the generator's ``measuredPositionsConnected`` off)."""
+    sc = _make(task)
+    if task.get("positions") is False:
+        sc.generator_params["measuredPositionsConnected"] = False
+    return sc
+
+
+def _make(task):
     kind = task["experiment"]
     sensing = bool(task.get("sensing", True))
     if kind == "flat":

@@ -70,7 +70,22 @@ def task_key(task):
         if k in task:
             parts.append(f"{k}={task[k]!r}")
     parts.append(f"sensing={int(bool(task['sensing']))}")
+    if task.get("positions") is False:
+        parts.append("positions=0")
     return "/".join(parts)
+
+
+#: ``--modes`` names: contact sensing on (with the plant's measured limb positions
+#: connected, the main job's configuration), off, and on with the positions not connected
+#: (landings at the generator's own references).
+MODES = {"on": {"sensing": True}, "off": {"sensing": False}, "refs": {"sensing": True, "positions": False}}
+
+
+def _mode(m):
+    """A task's mode fields from a ``modes`` entry: True/False (sensing) or a MODES name."""
+    if isinstance(m, str):
+        return dict(MODES[m])
+    return {"sensing": bool(m)}
 
 
 def make_tasks(experiment, heights=(), seeds=(), dzs=(), impulses=(), directions=(1.0,), modes=(True, False)):
@@ -79,18 +94,18 @@ def make_tasks(experiment, heights=(), seeds=(), dzs=(), impulses=(), directions
         for h in heights:
             for s in seeds:
                 for m in modes:
-                    tasks.append({"experiment": "blocks", "height": float(h), "seed": int(s), "sensing": m})
+                    tasks.append({"experiment": "blocks", "height": float(h), "seed": int(s), **_mode(m)})
     elif experiment == "single_step":
         for dz in dzs:
             for m in modes:
-                tasks.append({"experiment": "single_step", "dz": float(dz), "sensing": m})
+                tasks.append({"experiment": "single_step", "dz": float(dz), **_mode(m)})
     elif experiment == "push":
         for d in directions:
             for imp in impulses:
                 for m in modes:
-                    tasks.append({"experiment": "push", "impulse": float(imp), "direction": float(d), "sensing": m})
+                    tasks.append({"experiment": "push", "impulse": float(imp), "direction": float(d), **_mode(m)})
     elif experiment in ("flat", "timing"):
-        tasks = [{"experiment": experiment, "sensing": m} for m in modes]
+        tasks = [{"experiment": experiment, **_mode(m)} for m in modes]
     else:
         raise ValueError(f"unknown experiment {experiment!r}")
     for t in tasks:
@@ -298,7 +313,9 @@ def main(argv=None):
                     help="step heights [m] (single_step)")
     ap.add_argument("--impulses", default="10,20,30,40,50,60,70,80", help="push impulses [N.s] (push)")
     ap.add_argument("--directions", default="1,-1", help="push directions along y (push)")
-    ap.add_argument("--modes", default="on,off", help="contact sensing modes: on,off")
+    ap.add_argument("--modes", default="on,off",
+                    help="modes: on (sensing, measured positions connected), off (no sensing), "
+                         "refs (sensing, landings at the generator's references)")
     ap.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of an existing Dask scheduler")
     ap.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
     ap.add_argument("--retry-failed", action="store_true")
@@ -307,7 +324,7 @@ def main(argv=None):
     ap.add_argument("--generator", default=str(paths.GENERATOR_FMU))
     ap.add_argument("--plant", default=str(paths.PLANT_FMU))
     a = ap.parse_args(argv)
-    modes = [{"on": True, "off": False}[m.strip()] for m in a.modes.split(",")]
+    modes = [m.strip() for m in a.modes.split(",")]
     tasks = make_tasks(a.experiment, _floats(a.heights), _ints(a.seeds), _floats(a.dz), _floats(a.impulses),
                        _floats(a.directions), modes)
     if a.limit is not None:

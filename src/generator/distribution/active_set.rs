@@ -468,7 +468,8 @@ impl ActiveSet {
         if !(kkt <= 1.0) {
             return Err(ActiveSetFailure::KktResidual);
         }
-        let objective = self.r[..p.m].iter().map(|v| v * v).sum();
+        // A diagnostic, saturated: an overflow to +inf would make the state unserializable.
+        let objective = self.r[..p.m].iter().map(|v| v * v).sum::<f64>().min(f64::MAX);
         Ok(Report {
             iterations,
             kkt,

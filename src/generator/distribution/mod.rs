@@ -682,7 +682,7 @@ impl Distributor {
                     solver: QpSolver::Clarabel,
                     iterations,
                     passive: lambda[..problem.n].iter().filter(|&&v| v > 0.0).count() as u32,
-                    objective: r[..problem.m].iter().map(|v| v * v).sum(),
+                    objective: r[..problem.m].iter().map(|v| v * v).sum::<f64>().min(f64::MAX),
                     kkt_residual: None,
                     fallback,
                 };

@@ -164,7 +164,8 @@ pub struct QpInfo {
     pub iterations: u32,
     /// Number of positive λ (the passive set of the active-set method).
     pub passive: u32,
-    /// Normalised objective ‖C λ − d‖² of the module docs (without the ε term).
+    /// Normalised objective ‖C λ − d‖² of the module docs (without the ε term), saturated at
+    /// `f64::MAX`.
     pub objective: f64,
     /// Relative KKT residual of an active-set solution (at most the documented acceptance
     /// bound); `None` for clarabel.

@@ -41,7 +41,7 @@ impl Plan {
         let index = LineIndex::of(text);
         let raw: RawPlan = toml::from_str(text).map_err(|e| PlanError::Parse {
             line: e.span().map_or(0, |s| index.line(s.start)),
-            message: e.message().to_string(),
+            message: crate::generator::echo_quoted(e.message()).into_owned(),
         })?;
         let (plan, lines) = convert(&index, raw)?;
         plan.validate_with(&|f| lines.line(f))?;

@@ -166,13 +166,13 @@ fn validate_phase(j: usize, phase: &Phase, fail: &Fail<'_>) -> Result<(), PlanEr
     if lo > d {
         return fail(
             Field::Min(j),
-            format!("minimum duration {lo} s exceeds the duration {d} s (need min <= duration <= max)"),
+            format!("minimum duration {lo:?} s exceeds the duration {d:?} s (need min <= duration <= max)"),
         );
     }
     if hi < d {
         return fail(
             Field::Max(j),
-            format!("maximum duration {hi} s is below the duration {d} s (need min <= duration <= max)"),
+            format!("maximum duration {hi:?} s is below the duration {d:?} s (need min <= duration <= max)"),
         );
     }
     if let Some(z) = phase.com_height {
@@ -212,14 +212,14 @@ fn validate_phase(j: usize, phase: &Phase, fail: &Fail<'_>) -> Result<(), PlanEr
                     if !parts.is_empty() {
                         parts.push_str(", ");
                     }
-                    let _ = write!(parts, "{l} {}", c.ratio[axis]);
+                    let _ = write!(parts, "{l} {:?}", c.ratio[axis]);
                 }
             }
             return fail(
                 Field::Contact(j, last, ContactField::Ratio),
                 format!(
                     "force distribution ratios of the limbs in contact must sum to 1 on every \
-                     axis (eq. 13), but α_{} sums to {sum} ({parts})",
+                     axis (eq. 13), but α_{} sums to {sum:?} ({parts})",
                     name
                 ),
             );
@@ -263,7 +263,7 @@ fn validate_contact(j: usize, limb: Limb, c: &Contact, fail: &Fail<'_>) -> Resul
         return fail(
             f(ContactField::Normal),
             format!(
-                "normal must be a unit vector, got {} (norm {})",
+                "normal must be a unit vector, got {} (norm {:?})",
                 fmt_vec(n.as_slice()),
                 n.norm()
             ),
@@ -401,7 +401,7 @@ pub(super) fn fmt_vec(v: &[f64]) -> String {
         if i > 0 {
             s.push_str(", ");
         }
-        let _ = write!(s, "{x}");
+        let _ = write!(s, "{x:?}");
     }
     s.push(']');
     s
@@ -428,12 +428,15 @@ pub(super) fn check_polygon(v: &[Vector2<f64>], require_ccw: bool) -> Result<(),
         ));
     }
     if let Some(i) = v.iter().position(|p| !p.x.is_finite() || !p.y.is_finite()) {
-        return Err(format!("vertex {i} must be finite, got [{}, {}]", v[i].x, v[i].y));
+        return Err(format!(
+            "vertex {i} must be finite, got [{:?}, {:?}]",
+            v[i].x, v[i].y
+        ));
     }
     let area = signed_area(v);
     if area.abs() <= MIN_POLYGON_AREA {
         return Err(format!(
-            "polygon area {} m² must be > {MIN_POLYGON_AREA} m² (degenerate or collinear \
+            "polygon area {:?} m² must be > {MIN_POLYGON_AREA} m² (degenerate or collinear \
              vertices)",
             area.abs()
         ));
@@ -461,7 +464,7 @@ pub(super) fn check_polygon(v: &[Vector2<f64>], require_ccw: bool) -> Result<(),
     }
     if let Some(i) = v.iter().position(|p| p.norm() > MAX_POLYGON_RADIUS) {
         return Err(format!(
-            "vertex {i} [{}, {}] is {:.3} m from the contact origin; at most {MAX_POLYGON_RADIUS} m",
+            "vertex {i} [{:?}, {:?}] is {:?} m from the contact origin; at most {MAX_POLYGON_RADIUS} m",
             v[i].x,
             v[i].y,
             v[i].norm()

@@ -139,9 +139,10 @@ fn pick_int(inp: &mut Input<'_>) -> i32 {
 }
 
 fn is_output(vr: u32) -> bool {
-    Table::get()
-        .by_vr(vr)
-        .is_some_and(|v| v.causality == Causality::Output && v.binding != Binding::ComputeTime)
+    Table::get().by_vr(vr).is_some_and(|v| {
+        v.causality == Causality::Output
+            && !matches!(v.binding, Binding::ComputeTime | Binding::ComputeTimeMax)
+    })
 }
 
 impl Run {

@@ -73,57 +73,10 @@ pub struct Known {
     pub what: &'static str,
 }
 
-/// The open findings (see the fuzzing report in `tests/fuzz/README.md`).
-pub const KNOWN: &[Known] = &[
-    Known {
-        finding: Finding::NonFiniteAfterOk,
-        when: When::Forged,
-        test: "tests/issue_forged_fmu_state_accepted.rs",
-        what: "fmi2DeSerializeFMUstate checks the frame, not the content: a state with NaN fields is accepted and steps with fmi2OK into NaN outputs",
-    },
-    Known {
-        finding: Finding::CaughtPanic,
-        when: When::Forged,
-        test: "tests/issue_forged_fmu_state_accepted.rs",
-        what: "fmi2DeSerializeFMUstate checks the frame, not the content: a state with a phase index beyond the plan is accepted and fmi2DoStep panics (index out of bounds)",
-    },
-    Known {
-        finding: Finding::StuckAfterSetState,
-        when: When::Forged,
-        test: "tests/issue_forged_fmu_state_accepted.rs",
-        what: "fmi2DeSerializeFMUstate accepts a state in call-sequence state Fatal or StepInProgress: after fmi2SetFMUstate only fmi2FreeInstance is answered",
-    },
-    Known {
-        finding: Finding::StateWithoutGenerator,
-        when: When::Forged,
-        test: "tests/issue_forged_fmu_state_accepted.rs",
-        what: "fmi2DeSerializeFMUstate accepts state StepComplete without a generator: outputs and fmi2DoStep then fail as an internal error",
-    },
-    Known {
-        finding: Finding::NonFiniteAfterOk,
-        when: When::Unphysical,
-        test: "tests/issue_unphysical_inputs_accepted.rs",
-        what: "issue 11 §1: parameters and inputs have no physical range (modification.nextLandingOffset = -1e308 or gravity = 2.2e-308 are accepted, fmi2DoStep then returns fmi2OK with NaN outputs)",
-    },
-    Known {
-        finding: Finding::LongMessage,
-        when: When::Any,
-        test: "tests/issue_echoed_values_not_capped.rs",
-        what: "issue 11 §3: refused plan paths, TOML keys, resource URIs and GUIDs are echoed whole into one log message",
-    },
-    Known {
-        finding: Finding::LongNumber,
-        when: When::Any,
-        test: "tests/issue_reals_printed_with_all_digits.rs",
-        what: "issue 11 §3: reals in messages are printed with all digits (1e300 as 301 digits)",
-    },
-    Known {
-        finding: Finding::UnsignedFmuType,
-        when: When::Any,
-        test: "tests/issue_fmu_type_printed_unsigned.rs",
-        what: "issue 11 §3: fmi2Instantiate prints fmuType = -1 as 4294967295",
-    },
-];
+/// The open findings (see the fuzzing report in `tests/fuzz/README.md`). None: the eight
+/// of the first runs (forged FMU states, unphysical inputs, long messages and numbers,
+/// `fmuType` unsigned) are fixed, their regression tests run in `cargo test`.
+pub const KNOWN: &[Known] = &[];
 
 /// What the running instance has been given that a known finding needs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -239,7 +239,7 @@ pub struct Vrs {
     pub all: Vec<u32>,
     /// Real variables.
     pub reals: Vec<u32>,
-    /// Real outputs except `computeTime`.
+    /// Real outputs except `computeTime` and `computeTimeMax`.
     pub real_outputs: Vec<u32>,
     /// Real parameters and inputs.
     pub real_settable: Vec<u32>,
@@ -286,7 +286,7 @@ impl Vrs {
                 real_outputs: pick(&|v| {
                     v.ty == VarType::Real
                         && v.causality == Causality::Output
-                        && v.binding != Binding::ComputeTime
+                        && !matches!(v.binding, Binding::ComputeTime | Binding::ComputeTimeMax)
                 }),
                 real_settable: pick(&|v| v.ty == VarType::Real && v.causality != Causality::Output),
                 integers: pick(&|v| v.ty == VarType::Integer),
@@ -482,7 +482,7 @@ impl Slave {
         (self.done("fmi2GetRealStatus", s) == fmi2Status_fmi2OK).then_some(t)
     }
 
-    /// Every Real output (but `computeTime`) is finite; panics naming the first that is not.
+    /// Every Real output (but `computeTime` and `computeTimeMax`) is finite; panics naming the first that is not.
     pub fn assert_outputs_finite(&self, after: &str) {
         assert!(
             self.outputs_finite_if_readable(after),
@@ -507,7 +507,7 @@ impl Slave {
         true
     }
 
-    /// Every readable value as bits (parameters, inputs, outputs but `computeTime`), for
+    /// Every readable value as bits (parameters, inputs, outputs but `computeTime` and `computeTimeMax`), for
     /// "a refused call changes nothing"; empty where the state allows no getter.
     pub fn fingerprint(&self) -> (State, Vec<u64>) {
         let st = self.state();
@@ -523,7 +523,7 @@ impl Slave {
                     .copied()
                     .filter(|r| {
                         let v = Table::get().by_vr(*r).expect("vr");
-                        v.binding != Binding::ComputeTime
+                        !matches!(v.binding, Binding::ComputeTime | Binding::ComputeTimeMax)
                             && (with_outputs || v.causality != Causality::Output)
                     })
                     .collect()

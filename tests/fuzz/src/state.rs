@@ -9,7 +9,7 @@
 //! accepted state (1-8). Bit 4: `fmi2Reset` the restored instance at the end.
 
 use crate::findings::{violated, Finding};
-use crate::host::{Slave, Vrs};
+use crate::host::{check_status, Slave, Vrs};
 use fmi_sys::fmi2::*;
 use multicontact_com::fmi::functions as f;
 use multicontact_com::fmi::instance::Instance;
@@ -163,11 +163,9 @@ impl Fixture {
                     let back = unsafe {
                         f::fmi2DeSerializeFMUstate(c, again.as_ptr().cast(), again.len(), &mut st2)
                     };
-                    assert_eq!(
-                        s.done("fmi2DeSerializeFMUstate", back),
-                        fmi2Status_fmi2OK,
-                        "re-serialized state refused"
-                    );
+                    check_status("fmi2DeSerializeFMUstate", back);
+                    let log = s.drain();
+                    assert_eq!(back, fmi2Status_fmi2OK, "re-serialized state refused: {log:?}");
                     assert_eq!(unsafe { f::fmi2FreeFMUstate(c, &mut st2) }, fmi2Status_fmi2OK);
                 }
                 if flags & 16 != 0 && !stuck(s.state()) {

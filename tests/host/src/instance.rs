@@ -199,6 +199,17 @@ impl<'a> Instance<'a> {
         self.note(unsafe { self.api().fmi2DoStep(self.c, t, h, 1) })
     }
 
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`: the FMU's own time (`None` unless OK).
+    pub fn last_successful_time(&self) -> Option<f64> {
+        let mut t = f64::NAN;
+        // SAFETY: live instance, valid out-pointer.
+        let s = self.note(unsafe {
+            self.api()
+                .fmi2GetRealStatus(self.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+        });
+        (s == fmi2Status_fmi2OK).then_some(t)
+    }
+
     /// `fmi2DoStep(time, h)`; advances [`Instance::time`] on OK.
     pub fn step(&mut self, h: f64) -> fmi2Status {
         let s = self.do_step_at(self.time, h);
