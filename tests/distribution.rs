@@ -45,6 +45,7 @@ fn contact(position: Vector3<f64>, rotation: Matrix3<f64>, verts: &[[f64; 2]]) -
         vertices,
         n_vertices: verts.len(),
         ratio: Vector3::zeros(),
+        yaw: 0.0,
     }
 }
 

@@ -5,9 +5,9 @@
 //! own conversions and [`Params::validate`]; the core's `Generator::step` checks the inputs.
 
 use crate::generator::limb::LIMB_COUNT;
-use crate::generator::params::{ParamError, Params};
+use crate::generator::params::{FootstepParams, Gait, ParamError, Params};
 use crate::generator::wrench::Wrench;
-use crate::generator::{Modification, StepInput};
+use crate::generator::{Command, CommandMode, Modification, StepInput};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +42,32 @@ pub struct ParamValues {
     pub contact_sensing: bool,
     /// `measuredPositionsConnected`.
     pub positions_connected: bool,
+    /// `command.gait` (0 biped, 1 trot).
+    pub gait: i32,
+    /// `gait.singleSupport` \[s\].
+    pub single_support: f64,
+    /// `gait.doubleSupport` \[s\].
+    pub double_support: f64,
+    /// `gait.trotTwoLimbSupport` \[s\].
+    pub trot_two_limb: f64,
+    /// `gait.trotFourLimbSupport` \[s\].
+    pub trot_four_limb: f64,
+    /// `step.width` \[m\].
+    pub step_width: f64,
+    /// `step.maxForward` \[m\].
+    pub max_forward: f64,
+    /// `step.maxBackward` \[m\].
+    pub max_backward: f64,
+    /// `step.maxSideways` \[m\].
+    pub max_sideways: f64,
+    /// `step.maxTurn` \[rad\].
+    pub max_turn: f64,
+    /// `step.minSeparation` \[m\].
+    pub min_separation: f64,
+    /// `idleLimbsFollowBase`.
+    pub idle_follow_base: bool,
+    /// `<limb>.idlePose.{x,y,z}` \[m\].
+    pub idle_pose: [[f64; 3]; LIMB_COUNT],
 }
 
 impl ParamValues {
@@ -67,6 +93,19 @@ impl ParamValues {
             friction: p.friction,
             contact_sensing,
             positions_connected: false,
+            gait: p.footsteps.gait.code(),
+            single_support: p.footsteps.single_support,
+            double_support: p.footsteps.double_support,
+            trot_two_limb: p.footsteps.trot_two_limb,
+            trot_four_limb: p.footsteps.trot_four_limb,
+            step_width: p.footsteps.step_width,
+            max_forward: p.footsteps.max_forward,
+            max_backward: p.footsteps.max_backward,
+            max_sideways: p.footsteps.max_sideways,
+            max_turn: p.footsteps.max_turn,
+            min_separation: p.footsteps.min_separation,
+            idle_follow_base: p.footsteps.idle_follow_base,
+            idle_pose: p.footsteps.idle_pose,
         }
     }
 
@@ -86,6 +125,21 @@ impl ParamValues {
             timing_margin: self.timing_margin,
             landing_speed: self.landing_speed,
             friction: self.friction,
+            footsteps: FootstepParams {
+                gait: Gait::from_code(i64::from(self.gait))?,
+                single_support: self.single_support,
+                double_support: self.double_support,
+                trot_two_limb: self.trot_two_limb,
+                trot_four_limb: self.trot_four_limb,
+                step_width: self.step_width,
+                max_forward: self.max_forward,
+                max_backward: self.max_backward,
+                max_sideways: self.max_sideways,
+                max_turn: self.max_turn,
+                min_separation: self.min_separation,
+                idle_follow_base: self.idle_follow_base,
+                idle_pose: self.idle_pose,
+            },
         };
         p.validate()?;
         Ok(p)
@@ -109,6 +163,12 @@ pub struct Inputs {
     pub com_height_offset: f64,
     /// Measured position per limb \[m\].
     pub position: [[f64; 3]; LIMB_COUNT],
+    /// `command.mode` (0 plan, 1 walk by velocity command, 2 stop).
+    pub command_mode: i32,
+    /// `command.velocity.{x,y}` \[m/s\] (base frame).
+    pub command_velocity: [f64; 2],
+    /// `command.yawRate` \[rad/s\].
+    pub command_yaw_rate: f64,
 }
 
 impl Inputs {
@@ -130,6 +190,12 @@ impl Inputs {
             },
             measured_position: self.position.map(Vector3::from),
             positions_measured: positions,
+            command: Command {
+                // The FMU refuses an unknown mode when it is set (`Inputs::command_mode`).
+                mode: CommandMode::from_code(i64::from(self.command_mode)).unwrap_or_default(),
+                velocity: self.command_velocity,
+                yaw_rate: self.command_yaw_rate,
+            },
         }
     }
 }

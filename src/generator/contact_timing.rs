@@ -149,6 +149,11 @@ impl ContactTiming {
         };
     }
 
+    /// The first `k` phases of the working plan were dropped (phase `k` is now phase 0).
+    pub fn reindex(&mut self, k: usize) {
+        self.current = self.current.saturating_sub(k);
+    }
+
     /// Debounced contact of limb `i`.
     pub fn detected(&self, i: usize) -> bool {
         self.contact.detected[i]

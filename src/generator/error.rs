@@ -49,6 +49,23 @@ pub enum StepError {
         /// The value.
         value: f64,
     },
+    /// A velocity-command input is NaN or infinite (the previous command stays in force).
+    #[error("command input `{field}` is not finite ({value:?}); the previous command stays in force")]
+    NonFiniteCommand {
+        /// Field name (`command.velocity.x`, `command.velocity.y`, `command.yawRate`).
+        field: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// The command mode is not 0 (plan), 1 (walk by velocity command) or 2 (stop).
+    #[error(
+        "command input `command.mode` = {value} is not a mode (0 follow the plan, 1 walk by velocity command, \
+         2 stop); the previous command stays in force"
+    )]
+    UnknownCommandMode {
+        /// The code.
+        value: i64,
+    },
     /// A modification input is outside its range.
     #[error("modification input `{field}` = {value:?} is outside [{min:?}, {max:?}]{unit}: {why}")]
     OutOfRange {

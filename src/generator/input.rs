@@ -2,6 +2,7 @@
 //! online modification of the plan, and the check that refuses a bad one before anything
 //! changes.
 
+use super::command::Command;
 use super::distribution::WRENCH_COMPONENTS;
 use super::error::StepError;
 use super::limb::{Limb, LIMB_COUNT};
@@ -54,6 +55,8 @@ pub struct StepInput {
     /// and the CoM-height correction of §III-C use the measured position at the onset of the
     /// contact instead of the limb's reference. (FMU: `measuredPositionsConnected`.)
     pub positions_measured: bool,
+    /// The velocity command (FMU `command.*`); the default follows the plan.
+    pub command: Command,
 }
 
 /// Names of the measured-position components in errors.
@@ -114,6 +117,7 @@ impl StepInput {
                 }
             }
         }
+        self.command.check()?;
         let m = &self.modification;
         let fields = [
             ("next_landing_offset.x", m.next_landing_offset.x),

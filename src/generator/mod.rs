@@ -3,35 +3,42 @@
 //! [`Generator::step`] is one control cycle of the paper, one stage per line:
 //!
 //! ```text
-//!  input ─▶ check ─▶ online modification (§I) ─▶ contact sensing + timing adjustment (§III-C)
-//!            │                                     │ TimelineChange
+//!  input ─▶ check ─▶ room for generated phases ─▶ online modification (§I)
+//!            ─▶ contact sensing + timing adjustment (§III-C) ─▶ footsteps of the velocity command
+//!            │                                     │ TimelineChange, re-planned steps
 //!            ▼                                     ▼
 //!  window follows the timeline (eq. 17-22: shift or re-sample) ─▶ short-term tracking (eq. 23-26)
-//!            ─▶ window slides one node, long-term solve (eq. 17-22) ─▶ limb references (§III-C)
-//!            ─▶ CoM motion ─▶ centroidal wrench (eq. 3) ─▶ feasible ZMP by force distribution
-//!               (§IV-A, eq. 4-7) ─▶ output
+//!            ─▶ window slides one node, long-term solve (eq. 17-22) ─▶ CoM motion
+//!            ─▶ limb references and orientations, base yaw (§III-C) ─▶ centroidal wrench (eq. 3)
+//!            ─▶ feasible ZMP by force distribution (§IV-A, eq. 4-7) ─▶ output
 //! ```
 //!
 //! Stages are types that own their state and invariant (private modules: `schedule` the
 //! working plan in time, `contact_timing` §III-C, `window` the long-term window with its
 //! invariant "cache = re-sampled plan", `height_offset` online CoM-height offsets,
-//! `limb_refs` swing references, `modification`; and [`distribution`]), and pass their
+//! `limb_refs` swing references, `modification`, `footsteps` the footstep generator of the
+//! velocity commands; and [`distribution`]), and pass their
 //! results to the next stage as values. The methods of the paper they use are the public modules: [`long_term`]
 //! (eq. 17-22), [`short_term`] (eq. 23-26), [`height`] (CoM height waypoints), [`ratio`]
 //! (eq. 12-13), [`sampler`] (the plan at one instant), [`timeline`], [`swing`], [`wrench`]
-//! (eq. 3, 10-12).
+//! (eq. 3, 10-12), [`command`] (velocity commands and the commanded base path),
+//! [`orientation`] and [`idle`] (limb orientations, idle limbs following the base).
 
+pub mod command;
 mod contact_timing;
 mod cubic;
 pub mod distribution;
 mod error;
+mod footsteps;
 pub mod height;
 mod height_offset;
+pub mod idle;
 mod input;
 pub mod limb;
 mod limb_refs;
 pub mod long_term;
 mod modification;
+pub mod orientation;
 mod output;
 pub mod params;
 mod pendulum;
@@ -46,8 +53,10 @@ pub mod timeline;
 mod window;
 pub mod wrench;
 
+pub use command::{Command, CommandMode, CommandPath, Pose2};
 pub use contact_timing::MissedContact;
 pub use error::{GeneratorError, StepError};
+pub use footsteps::MAX_STOP_STEPS;
 pub use height_offset::HEIGHT_BLEND_TIME;
 pub use input::{Modification, StepInput, MAX_HEIGHT_OFFSET, MAX_LANDING_OFFSET, MAX_LANDING_RISE};
 pub use limb_refs::MIN_TRANSFER_TIME;
@@ -56,6 +65,7 @@ pub use schedule::PARK_HEIGHT;
 
 use contact_timing::ContactTiming;
 use distribution::{DistributionSettings, Distributor};
+use footsteps::{horizon_phases, Active, Footsteps};
 use height_offset::HeightOffset;
 use limb::LIMB_COUNT;
 use limb_refs::LimbRefs;
@@ -101,8 +111,10 @@ pub struct Generator {
     timing: ContactTiming,
     /// Online CoM-height offset (modification, landing correction, replan).
     height: HeightOffset,
-    /// Limb references (swing paths).
+    /// Limb references (swing paths, orientations, base yaw).
     limbs: LimbRefs,
+    /// The footstep generator of the velocity commands.
+    footsteps: Footsteps,
     /// The last online modification applied.
     modification: Modifications,
     /// Feasible-ZMP force distribution (§IV-A); its clarabel workspace is a cache that clones
@@ -117,7 +129,8 @@ impl Generator {
         params.validate()?;
         plan.validate()?;
         plan.check_slopes(params.friction, 0)?;
-        let schedule = Schedule::new(plan, 0.0, &params)?;
+        let mut schedule = Schedule::new(plan, 0.0, &params)?;
+        schedule.reserve(schedule.len() + 2 * horizon_phases(&params));
         let mut hint = 0;
         let s0 = schedule.sample(0.0, &mut hint);
         let d0 = node_dynamics(&params, &s0).map_err(|m| dyn_err(&schedule.plan, 0, 0.0, m))?;
@@ -137,7 +150,13 @@ impl Generator {
             cycle: 0,
             timing: ContactTiming::new(&schedule),
             height: HeightOffset::default(),
-            limbs: LimbRefs::new(&schedule),
+            limbs: LimbRefs::new(
+                &schedule,
+                &params,
+                nalgebra::Vector3::new(d0.u[0], d0.u[1], s0.com_z[0]),
+                params.footsteps.idle_follow_base,
+            ),
+            footsteps: Footsteps::new(&schedule.plan),
             modification: Modifications::default(),
             distributor,
             output: Output::default(),
@@ -153,8 +172,17 @@ impl Generator {
     /// Advance one control cycle ΔT. On error nothing changes.
     pub fn step(&mut self, input: &StepInput) -> Result<&Output, StepError> {
         self.check_input(input)?;
-        let (t, current) = (self.time(), self.timing.current);
         // Everything below is infallible: the input was the only thing that could be wrong.
+        // Receding horizon: room for generated phases (phases of the past dropped in place).
+        footsteps::make_room(
+            &self.footsteps,
+            &mut self.schedule,
+            &mut self.timing,
+            &mut self.limbs,
+            &mut self.window,
+            &self.params,
+        );
+        let (t, current) = (self.time(), self.timing.current);
         // §I: any locomotion parameter may change at any cycle.
         let (modified, landing_offset_clamped) = self.modification.apply(
             &input.modification,
@@ -177,11 +205,26 @@ impl Generator {
             self.modification.last.com_height_offset,
             &self.params,
         );
+        // Velocity commands: switches at the next changeable step boundary, footsteps on a
+        // receding horizon one step beyond the window's front node (issue 12).
+        let front = (self.cycle + 1 + self.params.preview_steps as u64) as f64 * self.params.dt;
+        let steps = self.footsteps.update(
+            t,
+            &input.command,
+            change,
+            &mut self.schedule,
+            &mut self.height,
+            self.timing.current,
+            &self.params,
+            front,
+        );
         // Eq. 17-22: the window follows the changed timeline (shifted, or re-sampled — and
-        // then every swing is planned again).
+        // then every swing is planned again) and the re-planned steps.
         let nodes = Nodes::of(&self.params, &self.schedule, &self.height, self.cycle);
-        if self.window.follow(change, modified, &nodes) {
+        if self.window.follow(change, modified, steps.resample_from, &nodes) {
             self.limbs.replan();
+        } else {
+            self.limbs.replan_limbs(&steps.replan);
         }
         // Eq. 23-26: short-term tracking of the long-term trajectory toward the next cycle.
         short_term::track(
@@ -195,9 +238,15 @@ impl Generator {
         let nodes = Nodes::of(&self.params, &self.schedule, &self.height, self.cycle);
         self.window.slide(&nodes);
         // Limb references, CoM motion, centroidal wrench (eq. 3), feasible ZMP (§IV-A).
+        let base = self.schedule.phase_base;
         let notices = Notices {
             landing_offset_clamped,
-            missed_contact,
+            missed_contact: missed_contact.map(|m| MissedContact {
+                phase: m.phase + base,
+                ..m
+            }),
+            command_clamped: steps.clamped,
+            command_switch: steps.switched,
         };
         self.output = self.instant(normal_force, notices);
         Ok(&self.output)
@@ -207,8 +256,6 @@ impl Generator {
     fn instant(&mut self, normal_force: [f64; LIMB_COUNT], notices: Notices) -> Output {
         let t = self.time();
         let j = self.timing.current;
-        // Limb references: at the contact, where landed, or along the swing (§III-C, §IV-B).
-        self.limbs.update(t, &self.schedule, &self.timing, &self.params);
         // The plan now, as part of the current phase (the next cycle's timing adjustment
         // decides whether a phase due to end does), with node 0's CoM height.
         let mut now = self.schedule.sample_in_phase(j, t);
@@ -216,6 +263,12 @@ impl Generator {
         // CoM motion: horizontal from the short-term tracking, vertical from the height plan.
         let node = self.window.long.node(0);
         let motion = ComMotion::of([self.short[0].state, self.short[1].state], &node, &now);
+        // Limb references and orientations: at the contact, where landed, along the swing
+        // (§III-C, §IV-B), or following the base (the CoM, the feet's mean yaw) when idle.
+        let follow = self.footsteps.follow_base(&self.params);
+        let com = (motion.com, motion.com_vel);
+        self.limbs
+            .update(t, &self.schedule, &self.timing, &self.params, com, follow);
         // Eq. 3: the centroidal wrench this motion needs (L̇ = 0).
         let total = wrench::centroidal_wrench(
             self.params.mass,
@@ -230,7 +283,7 @@ impl Generator {
         OutputParts {
             time: t,
             cycle: self.cycle,
-            phase: j,
+            phase: self.schedule.phase_base + j,
             phase_start: self.schedule.start(j),
             phase_end: self.schedule.end(j),
             timing: &self.timing,
@@ -239,6 +292,9 @@ impl Generator {
             long_term: &self.window.solution(),
             now: &now,
             limbs: &self.limbs.refs,
+            attitudes: &self.limbs.attitude,
+            quaternions: &self.limbs.quaternion,
+            base_yaw: self.limbs.base_yaw(),
             distribution: &dist,
             normal_force,
             notices,
@@ -279,6 +335,38 @@ impl Generator {
     /// The actual phase timing, in plan time (see [`Self::plan_origin`]).
     pub fn timeline(&self) -> &Timeline {
         &self.schedule.timeline
+    }
+
+    /// Phases dropped from the front of the working plan by the receding horizon: the
+    /// output's `phase` is this plus the index into [`Self::plan`]'s phases.
+    pub fn phase_offset(&self) -> usize {
+        self.schedule.phase_base
+    }
+
+    /// Index of the current phase in [`Self::plan`]'s phases.
+    pub fn phase_index(&self) -> usize {
+        self.timing.current
+    }
+
+    /// What the generated future is: [`CommandMode::Plan`] (the plan), `Walk` (steps of the
+    /// velocity command) or `Stop` (a stop sequence, then standing).
+    pub fn command_mode(&self) -> CommandMode {
+        match self.footsteps.active {
+            Active::Plan => CommandMode::Plan,
+            Active::Walk => CommandMode::Walk,
+            Active::Stop => CommandMode::Stop,
+        }
+    }
+
+    /// The commanded base pose B(t) at time `t` \[s\] (the velocity command integrated from
+    /// the cycle it arrived; frozen by a stop, whose target is [`Self::stop_target`]).
+    pub fn commanded_base(&self, t: f64) -> Pose2 {
+        self.footsteps.path.at(t)
+    }
+
+    /// The base pose the current (or last) stop closes the feet about.
+    pub fn stop_target(&self) -> Option<Pose2> {
+        self.footsteps.stop_target
     }
 
     /// Time at which the plan in force started \[s\] (0 unless replanned).
@@ -342,6 +430,15 @@ impl Generator {
                 message: e.static_message(),
             });
         }
+        if params.footsteps != self.params.footsteps || params.timing_margin != self.params.timing_margin {
+            // The generated steps follow the new settings from the next step boundary on; the
+            // storage grows (here, never in a cycle) if the horizon needs more phases.
+            self.footsteps.params_changed();
+            let need = self.schedule.len() + 2 * horizon_phases(&params);
+            if need > self.schedule.capacity {
+                self.schedule.reserve(need);
+            }
+        }
         self.params = params;
         for s in &mut self.short {
             s.invalidate_gain();
@@ -360,9 +457,11 @@ impl Generator {
         plan.validate()?;
         plan.check_slopes(self.params.friction, 0)?;
         let t = self.time();
-        let schedule = Schedule::new(plan, t, &self.params)?;
+        let mut schedule = Schedule::new(plan, t, &self.params)?;
+        schedule.reserve(schedule.len() + 2 * horizon_phases(&self.params));
         let z_new = height::height_at(&schedule.plan, &schedule.timeline, 0.0);
         let (z, dz) = (self.output.com.z, self.output.com_vel.z);
+        self.footsteps = Footsteps::new(&schedule.plan);
         self.schedule = schedule;
         self.timing.restart();
         self.window.hint_now = 0;

@@ -1,9 +1,11 @@
 //! What the generator outputs for one instant.
 
+use super::command::CommandMode;
 use super::contact_timing::{ContactTiming, MissedContact};
 use super::distribution::{DistributionResult, QpStatus};
 use super::limb::LIMB_COUNT;
 use super::long_term::{LongTermState, NodeDynamics};
+use super::orientation::LimbAttitude;
 use super::sampler::PlanSample;
 use super::swing::LimbRef;
 use super::wrench::Wrench;
@@ -27,6 +29,11 @@ pub struct LimbOutput {
     /// Measured normal force along the normal of the limb's current (or next) contact, as
     /// used for the contact detection \[N\] (0 without sensing; negative: pulling).
     pub normal_force: f64,
+    /// Reference orientation, limb frame to world, as a unit quaternion `[w, x, y, z]`
+    /// (the contact's R_ci in contact; kept in one hemisphere from cycle to cycle).
+    pub orientation: [f64; 4],
+    /// Reference angular velocity in the world frame \[rad/s\].
+    pub angular_velocity: Vector3<f64>,
 }
 
 /// What happened to the inputs in one cycle, for whoever reports it (the FMU logs it).
@@ -36,6 +43,11 @@ pub struct Notices {
     pub landing_offset_clamped: bool,
     /// A phase ended at its maximum duration without its contact this cycle (§III-C).
     pub missed_contact: Option<MissedContact>,
+    /// The velocity command was outside its limits and was clamped to them.
+    pub command_clamped: bool,
+    /// A command switch took effect this cycle: the mode and the step boundary \[s\] from
+    /// which the new footsteps run.
+    pub command_switch: Option<(CommandMode, f64)>,
 }
 
 /// Everything the generator outputs for one instant.
@@ -82,6 +94,10 @@ pub struct Output {
     pub limbs: [LimbOutput; LIMB_COUNT],
     /// What happened to the inputs this cycle.
     pub notices: Notices,
+    /// Base (waist) yaw reference ψ_b \[rad\]: the mean of the two feet's yaws (unwrapped).
+    pub base_yaw: f64,
+    /// Its rate \[rad/s\].
+    pub base_yaw_rate: f64,
 }
 
 /// The CoM motion of one instant: horizontal from the short-term tracking (eq. 23-26) on the
@@ -140,6 +156,9 @@ pub(super) struct OutputParts<'a> {
     pub long_term: &'a LongTermState,
     pub now: &'a PlanSample,
     pub limbs: &'a [LimbRef; LIMB_COUNT],
+    pub attitudes: &'a [LimbAttitude; LIMB_COUNT],
+    pub quaternions: &'a [[f64; 4]; LIMB_COUNT],
+    pub base_yaw: (f64, f64),
     pub distribution: &'a DistributionResult,
     pub normal_force: [f64; LIMB_COUNT],
     pub notices: Notices,
@@ -167,6 +186,8 @@ impl OutputParts<'_> {
             qp_status: d.status,
             feasible_zmp: d.zmp,
             notices: self.notices,
+            base_yaw: self.base_yaw.0,
+            base_yaw_rate: self.base_yaw.1,
             ..Output::default()
         };
         for a in 0..2 {
@@ -181,6 +202,8 @@ impl OutputParts<'_> {
                 ratio: self.now.alpha[i],
                 wrench: d.limbs[i],
                 normal_force: self.normal_force[i],
+                orientation: self.quaternions[i],
+                angular_velocity: self.attitudes[i].angular_velocity,
             };
         }
         o

@@ -77,6 +77,239 @@ pub struct Params {
     pub landing_speed: f64,
     /// Friction coefficient μ of the friction pyramids (eq. 6-7). Default 0.7. Tunable.
     pub friction: f64,
+    /// The footstep generator of the velocity commands and the idle-limb poses
+    /// ([`FootstepParams`]). Tunable.
+    pub footsteps: FootstepParams,
+}
+
+/// Gait of the footsteps generated from velocity commands.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Gait {
+    /// Biped walking: single support (one foot swings) and double support (code 0).
+    #[default]
+    Biped,
+    /// Quadruped trot: two-limb support on a diagonal pair (foot and the opposite hand) while
+    /// the other pair swings, then four-limb support (code 1), with the plan's hand contacts.
+    Trot,
+}
+
+impl Gait {
+    /// The gait of an FMU code (0 biped, 1 trot); the error names `footsteps.gait`.
+    pub fn from_code(code: i64) -> Result<Gait, ParamError> {
+        match code {
+            0 => Ok(Gait::Biped),
+            1 => Ok(Gait::Trot),
+            other => Err(ParamError::OutOfRange {
+                field: "footsteps.gait",
+                value: other as f64,
+                message: "must be 0 (biped) or 1 (quadruped trot)",
+            }),
+        }
+    }
+
+    /// The FMU code of this gait.
+    pub fn code(self) -> i32 {
+        match self {
+            Gait::Biped => 0,
+            Gait::Trot => 1,
+        }
+    }
+}
+
+/// Settings of the footstep generator (velocity commands, README "Velocity commands") and
+/// of the limbs without a pending landing. All tunable; ranges are checked by
+/// [`Params::validate`].
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FootstepParams {
+    /// Gait of the generated steps. Default biped.
+    pub gait: Gait,
+    /// Nominal single-support duration of a biped step \[s\], in [0.2, 3]. Default 0.9 (§IV-B).
+    pub single_support: f64,
+    /// Nominal double-support duration of a biped step \[s\], in [0.05, 3]. Default 0.35 (§IV-B).
+    pub double_support: f64,
+    /// Nominal two-limb support duration of a trot step \[s\], in [0.2, 3]. Default 0.9 (§IV-B).
+    pub trot_two_limb: f64,
+    /// Nominal four-limb support duration of a trot step \[s\], in [0.05, 3]. Default 0.25 (§IV-B).
+    pub trot_four_limb: f64,
+    /// Nominal step width: lateral distance of the two feet's centres \[m\], in [0.05, 1].
+    /// Default 0.2 (the bundled plan's ±0.1 m).
+    pub step_width: f64,
+    /// Largest forward displacement of the base per step \[m\], in [0, 1]. Default 0.3.
+    pub max_forward: f64,
+    /// Largest backward displacement of the base per step \[m\], in [0, 1]. Default 0.2.
+    pub max_backward: f64,
+    /// Largest sideways displacement of the base per step \[m\], in [0, 0.5]. Default 0.15.
+    pub max_sideways: f64,
+    /// Largest turn of the base per step \[rad\], in [0, 1.5]. Default 0.4.
+    pub max_turn: f64,
+    /// Smallest lateral distance of a landing foot's centre from the standing foot's, in the
+    /// standing foot's frame \[m\], in [0, step_width]. Default 0.16 (a 2 cm gap between the
+    /// built-in 0.14 m wide soles). The soles are also kept disjoint.
+    pub min_separation: f64,
+    /// Limbs without a pending landing follow their [`Self::idle_pose`] relative to the base
+    /// in plan mode too (in command modes they always do). Default false: plan mode parks
+    /// them 0.1 m above their last (or next) contact, as before this option existed.
+    pub idle_follow_base: bool,
+    /// Per limb (index = `Limb::index`): its pose relative to the base when idle, in the base
+    /// frame (origin at the CoM, x forward along the base yaw, z up) \[m\], each component in
+    /// [−2, 2]. Default: feet (0, ±0.1, −0.7), hands beside the hips (0, ±0.25, −0.2).
+    pub idle_pose: [[f64; 3]; 4],
+}
+
+impl Default for FootstepParams {
+    fn default() -> Self {
+        FootstepParams {
+            gait: Gait::Biped,
+            single_support: 0.9,
+            double_support: 0.35,
+            trot_two_limb: 0.9,
+            trot_four_limb: 0.25,
+            step_width: 0.2,
+            max_forward: 0.3,
+            max_backward: 0.2,
+            max_sideways: 0.15,
+            max_turn: 0.4,
+            min_separation: 0.16,
+            idle_follow_base: false,
+            idle_pose: [
+                [0.0, 0.1, -0.7],
+                [0.0, -0.1, -0.7],
+                [0.0, 0.25, -0.2],
+                [0.0, -0.25, -0.2],
+            ],
+        }
+    }
+}
+
+/// Core names of the idle-pose components (for errors), `[limb][axis]`.
+pub const IDLE_POSE_FIELDS: [[&str; 3]; 4] = [
+    [
+        "footsteps.idle_pose.left_foot.x",
+        "footsteps.idle_pose.left_foot.y",
+        "footsteps.idle_pose.left_foot.z",
+    ],
+    [
+        "footsteps.idle_pose.right_foot.x",
+        "footsteps.idle_pose.right_foot.y",
+        "footsteps.idle_pose.right_foot.z",
+    ],
+    [
+        "footsteps.idle_pose.left_hand.x",
+        "footsteps.idle_pose.left_hand.y",
+        "footsteps.idle_pose.left_hand.z",
+    ],
+    [
+        "footsteps.idle_pose.right_hand.x",
+        "footsteps.idle_pose.right_hand.y",
+        "footsteps.idle_pose.right_hand.z",
+    ],
+];
+
+impl FootstepParams {
+    /// Nominal duration of one step of `gait` (swing phase + support phase) \[s\].
+    pub fn step_duration(&self, gait: Gait) -> f64 {
+        match gait {
+            Gait::Biped => self.single_support + self.double_support,
+            Gait::Trot => self.trot_two_limb + self.trot_four_limb,
+        }
+    }
+
+    /// Check every field; errors name the field and its range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let f = self;
+        let ranges: [(&'static str, f64, f64, f64, &'static str); 10] = [
+            (
+                "footsteps.single_support",
+                f.single_support,
+                0.2,
+                3.0,
+                "must be in [0.2, 3] s",
+            ),
+            (
+                "footsteps.double_support",
+                f.double_support,
+                0.05,
+                3.0,
+                "must be in [0.05, 3] s",
+            ),
+            (
+                "footsteps.trot_two_limb",
+                f.trot_two_limb,
+                0.2,
+                3.0,
+                "must be in [0.2, 3] s",
+            ),
+            (
+                "footsteps.trot_four_limb",
+                f.trot_four_limb,
+                0.05,
+                3.0,
+                "must be in [0.05, 3] s",
+            ),
+            (
+                "footsteps.step_width",
+                f.step_width,
+                0.05,
+                1.0,
+                "must be in [0.05, 1] m",
+            ),
+            (
+                "footsteps.max_forward",
+                f.max_forward,
+                0.0,
+                1.0,
+                "must be in [0, 1] m",
+            ),
+            (
+                "footsteps.max_backward",
+                f.max_backward,
+                0.0,
+                1.0,
+                "must be in [0, 1] m",
+            ),
+            (
+                "footsteps.max_sideways",
+                f.max_sideways,
+                0.0,
+                0.5,
+                "must be in [0, 0.5] m",
+            ),
+            (
+                "footsteps.max_turn",
+                f.max_turn,
+                0.0,
+                1.5,
+                "must be in [0, 1.5] rad",
+            ),
+            (
+                "footsteps.min_separation",
+                f.min_separation,
+                0.0,
+                1.0,
+                "must be in [0, 1] m",
+            ),
+        ];
+        for (field, v, lo, hi, msg) in ranges {
+            check(field, v, (lo..=hi).contains(&v), msg)?;
+        }
+        check(
+            "footsteps.min_separation",
+            f.min_separation,
+            f.min_separation <= f.step_width,
+            "must be at most footsteps.step_width (the nominal stance would violate it)",
+        )?;
+        for (l, pose) in f.idle_pose.iter().enumerate() {
+            for (a, &v) in pose.iter().enumerate() {
+                check(
+                    IDLE_POSE_FIELDS[l][a],
+                    v,
+                    (-2.0..=2.0).contains(&v),
+                    "must be in [-2, 2] m (base frame)",
+                )?;
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Default for Params {
@@ -94,6 +327,7 @@ impl Default for Params {
             timing_margin: 0.2,
             landing_speed: 0.2,
             friction: 0.7,
+            footsteps: FootstepParams::default(),
         }
     }
 }
@@ -260,6 +494,7 @@ impl Params {
             (0.05..=2.0).contains(&self.friction),
             "must be in [0.05, 2]",
         )?;
+        self.footsteps.validate()?;
         Ok(())
     }
 

@@ -7,7 +7,7 @@ use super::error::GeneratorError;
 use super::limb::LIMB_COUNT;
 use super::params::Params;
 use super::pendulum::check_dynamics;
-use super::plan::Plan;
+use super::plan::{Phase, Plan};
 use super::sampler::{self, PlanSample};
 use super::timeline::Timeline;
 use nalgebra::Vector3;
@@ -16,13 +16,40 @@ use nalgebra::Vector3;
 pub const PARK_HEIGHT: f64 = 0.1;
 
 /// The working plan, its timeline (plan time) and its origin (absolute time of plan t = 0).
-#[derive(Clone, Debug, PartialEq)]
+///
+/// **Storage of generated phases**: the footstep generator appends phases to the plan and the
+/// timeline in control cycles, so both keep `capacity` phases reserved (at construction, on
+/// a replan, after a change of the footstep parameters — never in a cycle) and the reserve
+/// survives a clone or an FMU state ([`Clone`] re-reserves; so does deserialisation). When
+/// the reserve runs short, [`Schedule::drop_front`] drops phases of the past (moving the
+/// rest down in place, no allocation); `phase_base` counts them so that the phase numbers
+/// the generator reports keep increasing.
+#[derive(Debug, PartialEq)]
 pub(super) struct Schedule {
     pub plan: Plan,
     pub timeline: Timeline,
     pub origin: f64,
     /// The lowest pendulum height z_G − Σ α p_z of the plan as loaded (eq. 18) \[m\].
     pub lowest_pendulum: f64,
+    /// Phases dropped from the front of the working plan so far.
+    pub phase_base: usize,
+    /// Phases reserved in the plan and the timeline.
+    pub capacity: usize,
+}
+
+impl Clone for Schedule {
+    fn clone(&self) -> Self {
+        let mut s = Schedule {
+            plan: self.plan.clone(),
+            timeline: self.timeline.clone(),
+            origin: self.origin,
+            lowest_pendulum: self.lowest_pendulum,
+            phase_base: self.phase_base,
+            capacity: self.capacity,
+        };
+        s.reserve(self.capacity);
+        s
+    }
 }
 
 impl Schedule {
@@ -31,12 +58,81 @@ impl Schedule {
     pub fn new(plan: Plan, origin: f64, params: &Params) -> Result<Schedule, GeneratorError> {
         let timeline = Timeline::nominal(&plan);
         let lowest_pendulum = check_dynamics(params, &plan, &timeline)?;
+        let capacity = plan.phases.len();
         Ok(Schedule {
             plan,
             timeline,
             origin,
             lowest_pendulum,
+            phase_base: 0,
+            capacity,
         })
+    }
+
+    /// Reserve room for `capacity` phases in the plan and the timeline (allocates: call it
+    /// outside control cycles).
+    pub fn reserve(&mut self, capacity: usize) {
+        let capacity = capacity.max(self.len());
+        self.plan.phases.reserve_exact(capacity - self.plan.phases.len());
+        self.timeline.reserve(capacity);
+        self.capacity = capacity;
+    }
+
+    /// Phases that can still be appended without reallocation.
+    pub fn room(&self) -> usize {
+        self.capacity
+            .min(self.plan.phases.capacity())
+            .min(self.timeline.capacity())
+            .saturating_sub(self.len())
+    }
+
+    /// Append `phase` after the last one; `false` (nothing changed) when there is no room.
+    pub fn push(&mut self, phase: Phase) -> bool {
+        if self.room() == 0 {
+            return false;
+        }
+        self.timeline
+            .push_phase(phase.duration, phase.com_height.is_some());
+        self.plan.phases.push(phase);
+        true
+    }
+
+    /// Keep the first `n` phases.
+    pub fn truncate(&mut self, n: usize) {
+        self.plan.phases.truncate(n);
+        self.timeline.truncate(n);
+    }
+
+    /// Drop the first `k` phases in place (they are past: the caller keeps every phase the
+    /// stages still read). The heights stay the same: the CoM height of the dropped part's
+    /// last waypoint becomes the plan's initial height, which the caller must make valid
+    /// ([`Schedule::droppable`]).
+    pub fn drop_front(&mut self, k: usize) {
+        let k = k.min(self.len());
+        if k == 0 {
+            return;
+        }
+        if let Some(z) = self.plan.phases[..k].iter().rev().find_map(|p| p.com_height) {
+            self.plan.initial_com_height = z;
+        }
+        self.plan.phases.drain(..k);
+        self.timeline.drop_front(k);
+        self.phase_base += k;
+    }
+
+    /// How many of the phases before `keep` can be dropped with every later CoM height the
+    /// same (module doc of [`super::height`]: the segment of a kept phase starts at the last
+    /// waypoint before it): all of them when the first waypoint from `keep` on (if any) has
+    /// the height of the last waypoint before `keep`; else up to that last waypoint only.
+    pub fn droppable(&self, keep: usize) -> usize {
+        let keep = keep.min(self.len());
+        let ph = &self.plan.phases;
+        let last_before = ph[..keep].iter().rposition(|p| p.com_height.is_some());
+        let z_before = last_before.map_or(self.plan.initial_com_height, |k| ph[k].com_height.unwrap_or(0.0));
+        match ph[keep..].iter().find_map(|p| p.com_height) {
+            Some(z) if z.to_bits() != z_before.to_bits() => last_before.unwrap_or(0),
+            _ => keep,
+        }
     }
 
     /// Absolute start time of phase `j`.
@@ -109,6 +205,20 @@ impl Schedule {
                     .map(|c| c.position + c.normal * PARK_HEIGHT)
             })
             .unwrap_or_default()
+    }
+
+    /// The contact [`Self::rest_position`] parks limb `i` above in phase `j` (its contact in
+    /// `j`, else its last one, else its next one).
+    pub fn rest_contact(&self, i: usize, j: usize) -> Option<&super::plan::Contact> {
+        let ph = &self.plan.phases;
+        if let Some(c) = &ph[j].contacts[i] {
+            return Some(c);
+        }
+        ph[..j]
+            .iter()
+            .rev()
+            .chain(ph[j..].iter())
+            .find_map(|p| p.contacts[i].as_ref())
     }
 
     /// Normal of limb `i`'s contact in phase `current`, or of its next one while it swings

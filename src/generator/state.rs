@@ -4,12 +4,15 @@
 
 use super::contact_timing::{ContactState, ContactTiming};
 use super::distribution::Distributor;
+use super::footsteps::Footsteps;
 use super::height_offset::HeightOffset;
+use super::idle::{BaseFrame, IdleSwing};
 use super::input::Modification;
 use super::limb::LIMB_COUNT;
 use super::limb_refs::LimbRefs;
 use super::long_term::{LongTerm, LongTermState};
 use super::modification::Modifications;
+use super::orientation::{AttitudeSwing, LimbAttitude};
 use super::output::Output;
 use super::params::Params;
 use super::pendulum::PlanPart;
@@ -47,6 +50,15 @@ struct WireRef<'a> {
     distributor: &'a Distributor,
     lt: &'a LongTermState,
     output: &'a Output,
+    phase_base: usize,
+    capacity: usize,
+    footsteps: &'a Footsteps,
+    attitude: &'a [LimbAttitude; LIMB_COUNT],
+    attitude_swing: &'a [AttitudeSwing; LIMB_COUNT],
+    idle: &'a [IdleSwing; LIMB_COUNT],
+    follows_base: &'a [bool; LIMB_COUNT],
+    base: &'a BaseFrame,
+    quaternion: &'a [[f64; 4]; LIMB_COUNT],
 }
 
 #[derive(Deserialize)]
@@ -74,6 +86,15 @@ struct Wire {
     distributor: Distributor,
     lt: LongTermState,
     output: Output,
+    phase_base: usize,
+    capacity: usize,
+    footsteps: Footsteps,
+    attitude: [LimbAttitude; LIMB_COUNT],
+    attitude_swing: [AttitudeSwing; LIMB_COUNT],
+    idle: [IdleSwing; LIMB_COUNT],
+    follows_base: [bool; LIMB_COUNT],
+    base: BaseFrame,
+    quaternion: [[f64; 4]; LIMB_COUNT],
 }
 
 impl Serialize for Generator {
@@ -102,6 +123,15 @@ impl Serialize for Generator {
             distributor: &self.distributor,
             lt: &self.window.lt,
             output: &self.output,
+            phase_base: self.schedule.phase_base,
+            capacity: self.schedule.capacity,
+            footsteps: &self.footsteps,
+            attitude: &self.limbs.attitude,
+            attitude_swing: &self.limbs.attitude_swing,
+            idle: &self.limbs.idle,
+            follows_base: &self.limbs.follows_base,
+            base: &self.limbs.base,
+            quaternion: &self.limbs.quaternion,
         }
         .serialize(serializer)
     }
@@ -110,14 +140,21 @@ impl Serialize for Generator {
 impl<'de> Deserialize<'de> for Generator {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let w = Wire::deserialize(deserializer)?;
+        let mut schedule = Schedule {
+            plan: w.plan,
+            timeline: w.timeline,
+            origin: w.origin,
+            lowest_pendulum: w.lowest_pendulum,
+            phase_base: w.phase_base,
+            capacity: 0,
+        };
+        // The generated phases' storage, as the serialized generator had it (never more than
+        // a generator of these parameters reserves).
+        let most = schedule.len() + 2 * super::footsteps::horizon_phases(&w.params);
+        schedule.reserve(w.capacity.min(most));
         Ok(Generator {
             params: w.params,
-            schedule: Schedule {
-                plan: w.plan,
-                timeline: w.timeline,
-                origin: w.origin,
-                lowest_pendulum: w.lowest_pendulum,
-            },
+            schedule,
             window: Window {
                 long: w.long,
                 parts: w.parts,
@@ -138,7 +175,14 @@ impl<'de> Deserialize<'de> for Generator {
                 swing: w.swing,
                 swing_phase: w.swing_phase,
                 refs: w.limb_ref,
+                attitude: w.attitude,
+                attitude_swing: w.attitude_swing,
+                idle: w.idle,
+                follows_base: w.follows_base,
+                base: w.base,
+                quaternion: w.quaternion,
             },
+            footsteps: w.footsteps,
             modification: Modifications { last: w.last_mod },
             distributor: w.distributor,
             output: w.output,

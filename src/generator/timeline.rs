@@ -96,6 +96,88 @@ impl Timeline {
         }
     }
 
+    /// Room for `phases` phases in total without reallocation (the receding horizon of the
+    /// footstep generator appends phases in control cycles).
+    pub(super) fn reserve(&mut self, phases: usize) {
+        let n = self.len();
+        if phases > n {
+            self.starts.reserve_exact(phases + 1 - self.starts.len());
+            self.wp_prev.reserve_exact(phases - self.wp_prev.len());
+            self.wp_next.reserve_exact(phases - self.wp_next.len());
+        }
+    }
+
+    /// Storage capacity in phases.
+    pub(super) fn capacity(&self) -> usize {
+        self.starts
+            .capacity()
+            .saturating_sub(1)
+            .min(self.wp_prev.capacity())
+            .min(self.wp_next.capacity())
+    }
+
+    /// Append a phase of `duration` after the last one (`waypoint`: it carries a CoM height
+    /// waypoint). Within the reserved capacity this never allocates.
+    pub(super) fn push_phase(&mut self, duration: f64, waypoint: bool) {
+        let n = self.len();
+        let end = self.start(n);
+        self.starts.push(end + duration);
+        let prev = match n {
+            0 => NONE,
+            _ if self.has_waypoint(n - 1) => n - 1,
+            _ => self.wp_prev[n - 1],
+        };
+        self.wp_prev.push(prev);
+        self.wp_next.push(if waypoint { n } else { NONE });
+        if waypoint {
+            // Earlier phases without a later waypoint now have this one.
+            for k in (0..n).rev() {
+                if self.wp_next[k] != NONE {
+                    break;
+                }
+                self.wp_next[k] = n;
+            }
+        }
+    }
+
+    /// Phase `k` carries a waypoint (per the caches: `wp_next[k] == k`).
+    fn has_waypoint(&self, k: usize) -> bool {
+        self.wp_next.get(k) == Some(&k)
+    }
+
+    /// Keep the first `n` phases.
+    pub(super) fn truncate(&mut self, n: usize) {
+        if n >= self.len() {
+            return;
+        }
+        self.starts.truncate(n + 1);
+        self.wp_prev.truncate(n);
+        self.wp_next.truncate(n);
+        for k in (0..n).rev() {
+            if self.wp_next[k] == NONE || self.wp_next[k] < n {
+                break;
+            }
+            self.wp_next[k] = NONE;
+        }
+    }
+
+    /// Drop the first `k` phases (phase `k` becomes phase 0; times are unchanged).
+    pub(super) fn drop_front(&mut self, k: usize) {
+        let k = k.min(self.len());
+        if k == 0 {
+            return;
+        }
+        self.starts.drain(..k);
+        self.wp_prev.drain(..k);
+        self.wp_next.drain(..k);
+        for w in self.wp_prev.iter_mut() {
+            *w = if *w == NONE || *w < k { NONE } else { *w - k };
+        }
+        for w in self.wp_next.iter_mut() {
+            *w = if *w == NONE { NONE } else { *w - k };
+        }
+    }
+
     /// Index of the phase containing `t` (clamped: `t < 0` gives 0, `t >=` plan end gives
     /// the last phase), starting the search at `hint`. O(1) when `hint` is within a few
     /// phases of the answer, O(log N) otherwise. Zero-length phases are never returned

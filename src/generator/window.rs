@@ -102,8 +102,16 @@ impl Window {
     }
 
     /// Follow what changed this cycle: a pure late-contact extension shifts the window, any
-    /// other change (or a modification) re-samples it. Returns true when it re-sampled.
-    pub fn follow(&mut self, change: TimelineChange, modified: bool, src: &Nodes) -> bool {
+    /// other change (or a modification) re-samples it; phases generated from `steps` on
+    /// (the footstep generator re-planned them) re-sample the nodes from that time on.
+    /// Returns true when it re-sampled the whole window.
+    pub fn follow(
+        &mut self,
+        change: TimelineChange,
+        modified: bool,
+        steps: Option<f64>,
+        src: &Nodes,
+    ) -> bool {
         let shifted = match change {
             TimelineChange::Extended {
                 phase,
@@ -116,7 +124,32 @@ impl Window {
             self.refresh(src);
             return true;
         }
+        if let Some(t) = steps {
+            self.refresh_from(src, t);
+        }
         false
+    }
+
+    /// Re-sample the window nodes at or after time `t` \[s\] (the plan changed from there)
+    /// and re-solve.
+    pub fn refresh_from(&mut self, src: &Nodes, t: f64) {
+        let f = src.params.preview_steps as isize;
+        let i0 = (((t - src.now()) / src.params.dt) - 1e-9).ceil().max(0.0);
+        if i0 > f as f64 {
+            return;
+        }
+        let mut hint = self.hint_now;
+        for i in i0 as isize..=f {
+            self.resample_node(src, i, &mut hint);
+        }
+        self.hint_front = hint;
+        self.lt = self.long.solve();
+    }
+
+    /// The first `k` phases of the working plan were dropped (phase `k` is now phase 0).
+    pub fn reindex(&mut self, k: usize) {
+        self.hint_now = self.hint_now.saturating_sub(k);
+        self.hint_front = self.hint_front.saturating_sub(k);
     }
 
     /// Recompute window nodes 0..=F from the plan and timeline (after a change) and re-solve.

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod counting;
+pub mod steer;
 
 use multicontact_com::generator::limb::{Limb, LIMB_COUNT};
 use multicontact_com::generator::params::Params;

@@ -3,8 +3,8 @@
 
 use super::super::limb::{Limb, LIMB_COUNT};
 use super::model::{
-    default_vertices, Contact, Phase, Plan, DEFAULT_MARGIN, DEFAULT_STEP_HEIGHT, MAX_DEFAULT_MARGIN,
-    MAX_PHASE_DURATION, MAX_VERTICES,
+    default_vertices, Contact, Phase, Plan, DEFAULT_MARGIN, DEFAULT_STEP_HEIGHT, MAX_CONTACT_YAW,
+    MAX_DEFAULT_MARGIN, MAX_PHASE_DURATION, MAX_VERTICES,
 };
 use super::validate::{all_finite, check_polygon, fmt_vec, ContactField, Field, PlanError};
 use nalgebra::{Vector2, Vector3};
@@ -102,6 +102,7 @@ struct ContactLines {
     normal: usize,
     ratio: usize,
     vertices: usize,
+    yaw: usize,
 }
 
 impl Lines {
@@ -126,6 +127,7 @@ impl Lines {
                     ContactField::Normal => c.normal,
                     ContactField::Ratio => c.ratio,
                     ContactField::Vertices => c.vertices,
+                    ContactField::Yaw => c.yaw,
                 }
             }
         }
@@ -171,6 +173,7 @@ struct RawContact {
     normal: Option<Spanned<[f64; 3]>>,
     ratio: Spanned<RawRatio>,
     vertices: Option<Spanned<Vec<[f64; 2]>>>,
+    yaw: Option<Spanned<f64>>,
 }
 
 /// A limb name used as a TOML key.
@@ -334,6 +337,7 @@ fn convert(index: &LineIndex, raw: RawPlan) -> Result<(Plan, Lines), PlanError> 
             cl.position = line(rc.position.span());
             cl.ratio = line(rc.ratio.span());
             cl.normal = rc.normal.as_ref().map_or(cl.table, |n| line(n.span()));
+            cl.yaw = rc.yaw.as_ref().map_or(cl.table, |y| line(y.span()));
             let field = |cf| Field::Contact(j, l, cf);
 
             let normal = rc.normal.as_ref().map_or(Vector3::z(), |n| {
@@ -384,10 +388,18 @@ fn convert(index: &LineIndex, raw: RawPlan) -> Result<(Plan, Lines), PlanError> 
                     ),
                 ));
             }
+            let yaw = rc.yaw.as_ref().map_or(0.0, |y| *y.get_ref());
+            if !yaw.is_finite() || yaw.abs() > MAX_CONTACT_YAW {
+                return Err(field(ContactField::Yaw).error(
+                    cl.yaw,
+                    format!("yaw must be finite with |yaw| <= {MAX_CONTACT_YAW} rad, got {yaw}"),
+                ));
+            }
             let p = rc.position.get_ref();
-            let contact = Contact::new(
+            let contact = Contact::with_yaw(
                 Vector3::new(p[0], p[1], p[2]),
                 normal,
+                yaw,
                 &polygon,
                 rc.ratio.get_ref().0,
             );

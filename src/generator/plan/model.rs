@@ -46,6 +46,9 @@ pub const MAX_SWING_HEIGHT: f64 = 0.5;
 pub const MAX_DEFAULT_MARGIN: f64 = 2.0;
 /// Largest distance of a contact-polygon vertex from the contact origin \[m\].
 pub const MAX_POLYGON_RADIUS: f64 = 1.0;
+/// Largest |yaw| of a contact \[rad\] (yaw is not wrapped, so that a walk can turn many times
+/// with a continuous base yaw; 10⁵ rad keeps yaw resolution below 2·10⁻¹¹ rad).
+pub const MAX_CONTACT_YAW: f64 = 1.0e5;
 
 /// One limb's contact during a phase.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -54,7 +57,8 @@ pub struct Contact {
     pub position: Vector3<f64>,
     /// Unit surface normal in world coordinates.
     pub normal: Vector3<f64>,
-    /// R_ci: limb (contact) frame to world; its z column is `normal` (eq. 4).
+    /// R_ci: limb (contact) frame to world; its z column is `normal` (eq. 4), its x axis the
+    /// surface direction of [`rotation_from_normal`] turned by `yaw` about the normal.
     pub rotation: Matrix3<f64>,
     /// Contact-polygon vertices in the limb frame \[m\] (only the first `n_vertices` are used).
     pub vertices: [Vector2<f64>; MAX_VERTICES],
@@ -62,6 +66,9 @@ pub struct Contact {
     pub n_vertices: usize,
     /// Target force distribution ratio (α_x, α_y, α_z) of this limb in this phase (eq. 12).
     pub ratio: Vector3<f64>,
+    /// Rotation of the contact frame about its normal \[rad\] (the heading of a flat sole;
+    /// 0: the x axis of [`rotation_from_normal`]). Not wrapped: |yaw| ≤ [`MAX_CONTACT_YAW`].
+    pub yaw: f64,
 }
 
 impl Contact {
@@ -77,7 +84,19 @@ impl Contact {
         vertices: &[Vector2<f64>],
         ratio: Vector3<f64>,
     ) -> Option<Contact> {
-        let rotation = rotation_from_normal(&normal)?;
+        Contact::with_yaw(position, normal, 0.0, vertices, ratio)
+    }
+
+    /// [`Contact::new`] turned by `yaw` \[rad\] about its normal: `R_ci` from
+    /// [`rotation_from_normal_yaw`]. Also `None` for a non-finite yaw.
+    pub fn with_yaw(
+        position: Vector3<f64>,
+        normal: Vector3<f64>,
+        yaw: f64,
+        vertices: &[Vector2<f64>],
+        ratio: Vector3<f64>,
+    ) -> Option<Contact> {
+        let rotation = rotation_from_normal_yaw(&normal, yaw)?;
         let (vertices, n_vertices) = polygon_ccw(vertices)?;
         Some(Contact {
             position,
@@ -86,6 +105,7 @@ impl Contact {
             vertices,
             n_vertices,
             ratio,
+            yaw,
         })
     }
 
@@ -95,12 +115,52 @@ impl Contact {
         &self.vertices[..self.n_vertices.min(MAX_VERTICES)]
     }
 
+    /// Whether the horizontal projections of the two contact polygons (eq. 4, world vertices)
+    /// share a point (a separating line with a gap of at least 1 nm proves they do not).
+    pub fn overlaps(&self, other: &Contact) -> bool {
+        let a = world_polygon_xy(self);
+        let b = world_polygon_xy(other);
+        let (a, b) = (&a.0[..a.1], &b.0[..b.1]);
+        // Separating axis theorem for convex polygons: the edge normals of both.
+        for poly in [a, b] {
+            for k in 0..poly.len() {
+                let e = poly[(k + 1) % poly.len()] - poly[k];
+                let axis = Vector2::new(-e.y, e.x);
+                let span = |p: &[Vector2<f64>]| {
+                    p.iter()
+                        .map(|v| v.dot(&axis))
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                            (lo.min(x), hi.max(x))
+                        })
+                };
+                let (a0, a1) = span(a);
+                let (b0, b1) = span(b);
+                let tol = 1e-9 * axis.norm();
+                if a1 + tol <= b0 || b1 + tol <= a0 {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
     /// Contact-polygon vertex `k` in world coordinates, `p_ij = p_i + R_ci c_i p_j` (eq. 4).
     /// Returns `None` when `k >= n_vertices`.
     pub fn world_vertex(&self, k: usize) -> Option<Vector3<f64>> {
         let v = self.polygon().get(k)?;
         Some(self.position + self.rotation * Vector3::new(v.x, v.y, 0.0))
     }
+}
+
+/// The world vertices of a contact polygon projected on the horizontal plane.
+fn world_polygon_xy(c: &Contact) -> ([Vector2<f64>; MAX_VERTICES], usize) {
+    let mut out = [Vector2::zeros(); MAX_VERTICES];
+    let n = c.n_vertices.min(MAX_VERTICES);
+    for (k, o) in out.iter_mut().enumerate().take(n) {
+        let v = c.vertices[k];
+        *o = (c.position + c.rotation * Vector3::new(v.x, v.y, 0.0)).xy();
+    }
+    (out, n)
 }
 
 /// Rotation `R_ci` (limb frame to world, eq. 4) of a contact with surface normal `normal`:
@@ -122,6 +182,25 @@ pub fn rotation_from_normal(normal: &Vector3<f64>) -> Option<Matrix3<f64>> {
     let x = x.normalize();
     let y = z.cross(&x);
     Some(Matrix3::from_columns(&[x, y, z]))
+}
+
+/// Rotation `R_ci` (eq. 4) of a contact with surface normal `normal` turned by `yaw` \[rad\]
+/// about it: `rotation_from_normal(normal) · R_z(yaw)`, so the z column stays the normal and
+/// the x axis turns by `yaw` in the surface. `yaw = 0` gives [`rotation_from_normal`] exactly.
+///
+/// Returns `None` when the normal is zero or not finite, or the yaw is not finite.
+pub fn rotation_from_normal_yaw(normal: &Vector3<f64>, yaw: f64) -> Option<Matrix3<f64>> {
+    let r = rotation_from_normal(normal)?;
+    if yaw == 0.0 {
+        return Some(r);
+    }
+    if !yaw.is_finite() {
+        return None;
+    }
+    let (s, c) = yaw.sin_cos();
+    let x = r.column(0) * c + r.column(1) * s;
+    let y = r.column(1) * c - r.column(0) * s;
+    Some(Matrix3::from_columns(&[x, y, r.column(2).into_owned()]))
 }
 
 /// The built-in contact polygon of `limb` (limb frame, counter-clockwise, \[m\]).

@@ -3,9 +3,10 @@
 
 use super::super::limb::{Limb, LIMB_COUNT};
 use super::model::{
-    is_subset, signed_area, Contact, Phase, Plan, MAX_HORIZONTAL_POSITION, MAX_PHASES, MAX_PHASE_DURATION,
-    MAX_POLYGON_RADIUS, MAX_STEP_LENGTH, MAX_STEP_RISE, MAX_SWING_HEIGHT, MAX_VERTICAL_POSITION,
-    MAX_VERTICES, MIN_POLYGON_AREA, RATIO_SUM_TOLERANCE,
+    is_subset, rotation_from_normal_yaw, signed_area, Contact, Phase, Plan, MAX_CONTACT_YAW,
+    MAX_HORIZONTAL_POSITION, MAX_PHASES, MAX_PHASE_DURATION, MAX_POLYGON_RADIUS, MAX_STEP_LENGTH,
+    MAX_STEP_RISE, MAX_SWING_HEIGHT, MAX_VERTICAL_POSITION, MAX_VERTICES, MIN_POLYGON_AREA,
+    RATIO_SUM_TOLERANCE,
 };
 use nalgebra::{Matrix3, Vector2};
 use std::fmt::Write as _;
@@ -194,6 +195,25 @@ fn validate_phase(j: usize, phase: &Phase, fail: &Fail<'_>) -> Result<(), PlanEr
             validate_contact(j, limb, c, fail)?;
         }
     }
+    // Two feet standing at once may not overlap (their soles, turned by their yaw).
+    if let (Some(l), Some(r)) = (
+        &phase.contacts[Limb::LeftFoot.index()],
+        &phase.contacts[Limb::RightFoot.index()],
+    ) {
+        if l.overlaps(r) {
+            return fail(
+                Field::Contacts(j),
+                format!(
+                    "left_foot at {} (yaw {} rad) and right_foot at {} (yaw {} rad) overlap in phase {j}: \
+                     the soles of two feet in contact at once must be disjoint",
+                    fmt_vec(l.position.as_slice()),
+                    l.yaw,
+                    fmt_vec(r.position.as_slice()),
+                    r.yaw
+                ),
+            );
+        }
+    }
     // Eq. 13: per-axis sum of the ratios of the limbs in contact is 1.
     for (axis, name) in AXES.iter().enumerate() {
         let sum: f64 = phase.contacts.iter().flatten().map(|c| c.ratio[axis]).sum();
@@ -289,6 +309,22 @@ fn validate_contact(j: usize, limb: Limb, c: &Contact, fail: &Fail<'_>) -> Resul
         return fail(
             f(ContactField::Rotation),
             "the z column of the rotation must equal the normal (eq. 4)".to_string(),
+        );
+    }
+    let yaw = c.yaw;
+    if !yaw.is_finite() || yaw.abs() > MAX_CONTACT_YAW {
+        return fail(
+            f(ContactField::Yaw),
+            format!("yaw must be finite with |yaw| <= {MAX_CONTACT_YAW} rad, got {yaw}"),
+        );
+    }
+    if rotation_from_normal_yaw(&n, yaw).is_none_or(|want| (r - want).amax() > 1e-9) {
+        return fail(
+            f(ContactField::Rotation),
+            format!(
+                "the rotation must be the normal's frame turned by yaw = {yaw} rad about the normal \
+                 (rotation_from_normal_yaw, eq. 4)"
+            ),
         );
     }
     if c.n_vertices > MAX_VERTICES {
@@ -476,6 +512,7 @@ pub(super) enum ContactField {
     Rotation,
     Ratio,
     Vertices,
+    Yaw,
 }
 
 impl ContactField {
@@ -486,6 +523,7 @@ impl ContactField {
             ContactField::Rotation => "rotation",
             ContactField::Ratio => "ratio",
             ContactField::Vertices => "vertices",
+            ContactField::Yaw => "yaw",
         }
     }
 }
