@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{d096e36b-f489-0757-ec0e-62fb81cb61d0}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{29f014cc-8f79-d954-2231-9b99f2e91d3b}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MultiContactCoM" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -28,6 +28,12 @@
     </Unit>
     <Unit name="us">
       <BaseUnit s="1" factor="1e-6"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -662,6 +668,238 @@
     <ScalarVariable name="rightHand.moment.z" valueReference="466" description="Reference moment of the right hand about its position (world frame), z." causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
+    <!-- index 157 -->
+    <ScalarVariable name="command.gait" valueReference="40" description="Gait of the footsteps generated from velocity commands: 0 biped, 1 quadruped trot (diagonal pairs foot + opposite hand, two-limb support 0.6/0.4, four-limb support 0.3/0.2) with the plan&apos;s hand contacts; a change applies from the next step boundary (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- index 158 -->
+    <ScalarVariable name="gait.singleSupport" valueReference="41" description="Nominal single-support duration of a generated biped step, 0.2 to 3 s (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 159 -->
+    <ScalarVariable name="gait.doubleSupport" valueReference="42" description="Nominal double-support duration of a generated biped step, 0.05 to 3 s (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" start="0.35"/>
+    </ScalarVariable>
+    <!-- index 160 -->
+    <ScalarVariable name="gait.trotTwoLimbSupport" valueReference="43" description="Nominal two-limb support duration of a generated trot step, 0.2 to 3 s (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" start="0.9"/>
+    </ScalarVariable>
+    <!-- index 161 -->
+    <ScalarVariable name="gait.trotFourLimbSupport" valueReference="44" description="Nominal four-limb support duration of a generated trot step, 0.05 to 3 s (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="s" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 162 -->
+    <ScalarVariable name="step.width" valueReference="45" description="Nominal step width: lateral distance of the feet&apos;s centres in a generated stance, 0.05 to 1 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 163 -->
+    <ScalarVariable name="step.maxForward" valueReference="46" description="Largest forward displacement of the base per generated step, 0 to 1 m; command.velocity.x is clamped to it over the step duration (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 164 -->
+    <ScalarVariable name="step.maxBackward" valueReference="47" description="Largest backward displacement of the base per generated step, 0 to 1 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 165 -->
+    <ScalarVariable name="step.maxSideways" valueReference="48" description="Largest sideways displacement of the base per generated step, 0 to 0.5 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.15"/>
+    </ScalarVariable>
+    <!-- index 166 -->
+    <ScalarVariable name="step.maxTurn" valueReference="49" description="Largest turn of the base per generated step, 0 to 1.5 rad; command.yawRate is clamped to it over the step duration (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="rad" start="0.4"/>
+    </ScalarVariable>
+    <!-- index 167 -->
+    <ScalarVariable name="step.minSeparation" valueReference="50" description="Smallest lateral distance of a landing foot&apos;s centre from the standing foot&apos;s, in the standing foot&apos;s frame, 0 to 1 m (above step.width it widens every stance; the soles are kept disjoint too) (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.16"/>
+    </ScalarVariable>
+    <!-- index 168 -->
+    <ScalarVariable name="idleLimbsFollowBase" valueReference="51" description="true: in plan mode too, a limb without a pending landing follows its idlePose relative to the base (always so while walking by command); false: it parks 0.1 m above its last or next contact (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 169 -->
+    <ScalarVariable name="leftFoot.idlePose.x" valueReference="60" description="Pose of the left foot relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), x, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 170 -->
+    <ScalarVariable name="leftFoot.idlePose.y" valueReference="61" description="Pose of the left foot relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), y, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 171 -->
+    <ScalarVariable name="leftFoot.idlePose.z" valueReference="62" description="Pose of the left foot relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), z, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="-0.7"/>
+    </ScalarVariable>
+    <!-- index 172 -->
+    <ScalarVariable name="rightFoot.idlePose.x" valueReference="63" description="Pose of the right foot relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), x, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 173 -->
+    <ScalarVariable name="rightFoot.idlePose.y" valueReference="64" description="Pose of the right foot relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), y, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="-0.1"/>
+    </ScalarVariable>
+    <!-- index 174 -->
+    <ScalarVariable name="rightFoot.idlePose.z" valueReference="65" description="Pose of the right foot relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), z, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="-0.7"/>
+    </ScalarVariable>
+    <!-- index 175 -->
+    <ScalarVariable name="leftHand.idlePose.x" valueReference="66" description="Pose of the left hand relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), x, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 176 -->
+    <ScalarVariable name="leftHand.idlePose.y" valueReference="67" description="Pose of the left hand relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), y, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 177 -->
+    <ScalarVariable name="leftHand.idlePose.z" valueReference="68" description="Pose of the left hand relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), z, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="-0.2"/>
+    </ScalarVariable>
+    <!-- index 178 -->
+    <ScalarVariable name="rightHand.idlePose.x" valueReference="69" description="Pose of the right hand relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), x, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 179 -->
+    <ScalarVariable name="rightHand.idlePose.y" valueReference="70" description="Pose of the right hand relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), y, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="-0.25"/>
+    </ScalarVariable>
+    <!-- index 180 -->
+    <ScalarVariable name="rightHand.idlePose.z" valueReference="71" description="Pose of the right hand relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), z, -2 to 2 m (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real unit="m" start="-0.2"/>
+    </ScalarVariable>
+    <!-- index 181 -->
+    <ScalarVariable name="command.mode" valueReference="150" description="0 follow the plan (default); 1 walk by the velocity command (footsteps generated on a receding horizon); 2 stop: finish the current step, close the feet and stand. A switch takes effect at the next step boundary that can still be changed; any other value is refused and the previous command stays in force." causality="input" variability="continuous">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- index 182 -->
+    <ScalarVariable name="command.velocity.x" valueReference="151" description="Commanded base velocity in the base frame (x forward along base.yaw, y left), x; clamped to the step limits over the step duration (reported once); a non-finite value is refused." causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 183 -->
+    <ScalarVariable name="command.velocity.y" valueReference="152" description="Commanded base velocity in the base frame (x forward along base.yaw, y left), y; clamped to the step limits over the step duration (reported once); a non-finite value is refused." causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 184 -->
+    <ScalarVariable name="command.yawRate" valueReference="153" description="Commanded base yaw rate (positive: turning left); clamped to step.maxTurn over the step duration; a non-finite value is refused." causality="input" variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 185 -->
+    <ScalarVariable name="base.yaw" valueReference="240" description="Base (waist) yaw reference: the mean of the two feet&apos;s yaws (unwrapped, continuous through turns; the swing foot&apos;s yaw follows a cubic time law)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 186 -->
+    <ScalarVariable name="base.yawRate" valueReference="241" description="Rate of base.yaw." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 187 -->
+    <ScalarVariable name="leftFoot.orientation.w" valueReference="320" description="Reference orientation of the left foot (limb frame to world) as a unit quaternion, w: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 188 -->
+    <ScalarVariable name="leftFoot.orientation.x" valueReference="321" description="Reference orientation of the left foot (limb frame to world) as a unit quaternion, x: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 189 -->
+    <ScalarVariable name="leftFoot.orientation.y" valueReference="322" description="Reference orientation of the left foot (limb frame to world) as a unit quaternion, y: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 190 -->
+    <ScalarVariable name="leftFoot.orientation.z" valueReference="323" description="Reference orientation of the left foot (limb frame to world) as a unit quaternion, z: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 191 -->
+    <ScalarVariable name="leftFoot.angularVelocity.x" valueReference="324" description="Reference angular velocity of the left foot (world frame), x; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 192 -->
+    <ScalarVariable name="leftFoot.angularVelocity.y" valueReference="325" description="Reference angular velocity of the left foot (world frame), y; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 193 -->
+    <ScalarVariable name="leftFoot.angularVelocity.z" valueReference="326" description="Reference angular velocity of the left foot (world frame), z; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 194 -->
+    <ScalarVariable name="rightFoot.orientation.w" valueReference="370" description="Reference orientation of the right foot (limb frame to world) as a unit quaternion, w: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 195 -->
+    <ScalarVariable name="rightFoot.orientation.x" valueReference="371" description="Reference orientation of the right foot (limb frame to world) as a unit quaternion, x: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 196 -->
+    <ScalarVariable name="rightFoot.orientation.y" valueReference="372" description="Reference orientation of the right foot (limb frame to world) as a unit quaternion, y: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 197 -->
+    <ScalarVariable name="rightFoot.orientation.z" valueReference="373" description="Reference orientation of the right foot (limb frame to world) as a unit quaternion, z: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 198 -->
+    <ScalarVariable name="rightFoot.angularVelocity.x" valueReference="374" description="Reference angular velocity of the right foot (world frame), x; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 199 -->
+    <ScalarVariable name="rightFoot.angularVelocity.y" valueReference="375" description="Reference angular velocity of the right foot (world frame), y; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 200 -->
+    <ScalarVariable name="rightFoot.angularVelocity.z" valueReference="376" description="Reference angular velocity of the right foot (world frame), z; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 201 -->
+    <ScalarVariable name="leftHand.orientation.w" valueReference="420" description="Reference orientation of the left hand (limb frame to world) as a unit quaternion, w: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 202 -->
+    <ScalarVariable name="leftHand.orientation.x" valueReference="421" description="Reference orientation of the left hand (limb frame to world) as a unit quaternion, x: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 203 -->
+    <ScalarVariable name="leftHand.orientation.y" valueReference="422" description="Reference orientation of the left hand (limb frame to world) as a unit quaternion, y: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 204 -->
+    <ScalarVariable name="leftHand.orientation.z" valueReference="423" description="Reference orientation of the left hand (limb frame to world) as a unit quaternion, z: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 205 -->
+    <ScalarVariable name="leftHand.angularVelocity.x" valueReference="424" description="Reference angular velocity of the left hand (world frame), x; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 206 -->
+    <ScalarVariable name="leftHand.angularVelocity.y" valueReference="425" description="Reference angular velocity of the left hand (world frame), y; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 207 -->
+    <ScalarVariable name="leftHand.angularVelocity.z" valueReference="426" description="Reference angular velocity of the left hand (world frame), z; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 208 -->
+    <ScalarVariable name="rightHand.orientation.w" valueReference="470" description="Reference orientation of the right hand (limb frame to world) as a unit quaternion, w: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 209 -->
+    <ScalarVariable name="rightHand.orientation.x" valueReference="471" description="Reference orientation of the right hand (limb frame to world) as a unit quaternion, x: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 210 -->
+    <ScalarVariable name="rightHand.orientation.y" valueReference="472" description="Reference orientation of the right hand (limb frame to world) as a unit quaternion, y: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 211 -->
+    <ScalarVariable name="rightHand.orientation.z" valueReference="473" description="Reference orientation of the right hand (limb frame to world) as a unit quaternion, z: the contact&apos;s (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 212 -->
+    <ScalarVariable name="rightHand.angularVelocity.x" valueReference="474" description="Reference angular velocity of the right hand (world frame), x; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 213 -->
+    <ScalarVariable name="rightHand.angularVelocity.y" valueReference="475" description="Reference angular velocity of the right hand (world frame), y; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <!-- index 214 -->
+    <ScalarVariable name="rightHand.angularVelocity.z" valueReference="476" description="Reference angular velocity of the right hand (world frame), z; zero at lift-off and landing." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -761,104 +999,164 @@
       <Unknown index="154" dependencies=""/>
       <Unknown index="155" dependencies=""/>
       <Unknown index="156" dependencies=""/>
+      <Unknown index="185" dependencies=""/>
+      <Unknown index="186" dependencies=""/>
+      <Unknown index="187" dependencies=""/>
+      <Unknown index="188" dependencies=""/>
+      <Unknown index="189" dependencies=""/>
+      <Unknown index="190" dependencies=""/>
+      <Unknown index="191" dependencies=""/>
+      <Unknown index="192" dependencies=""/>
+      <Unknown index="193" dependencies=""/>
+      <Unknown index="194" dependencies=""/>
+      <Unknown index="195" dependencies=""/>
+      <Unknown index="196" dependencies=""/>
+      <Unknown index="197" dependencies=""/>
+      <Unknown index="198" dependencies=""/>
+      <Unknown index="199" dependencies=""/>
+      <Unknown index="200" dependencies=""/>
+      <Unknown index="201" dependencies=""/>
+      <Unknown index="202" dependencies=""/>
+      <Unknown index="203" dependencies=""/>
+      <Unknown index="204" dependencies=""/>
+      <Unknown index="205" dependencies=""/>
+      <Unknown index="206" dependencies=""/>
+      <Unknown index="207" dependencies=""/>
+      <Unknown index="208" dependencies=""/>
+      <Unknown index="209" dependencies=""/>
+      <Unknown index="210" dependencies=""/>
+      <Unknown index="211" dependencies=""/>
+      <Unknown index="212" dependencies=""/>
+      <Unknown index="213" dependencies=""/>
+      <Unknown index="214" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="66" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="66" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="83" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="86" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
       <Unknown index="87" dependencies=""/>
       <Unknown index="88" dependencies=""/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="112" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="116" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="117" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="118" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="119" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="121" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="122" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="123" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="124" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="125" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="126" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="127" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="128" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="129" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="130" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="131" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="132" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="133" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="134" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="135" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="136" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="137" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="138" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="139" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="140" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="141" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="142" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="143" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="144" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="145" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="146" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="147" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="148" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="149" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="150" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="151" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="152" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="153" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="154" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="155" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
-      <Unknown index="156" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="91" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="92" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="93" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="94" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="95" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="105" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="106" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="107" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="109" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="112" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="113" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="114" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="115" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="116" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="117" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="118" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="119" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="121" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="122" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="123" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="124" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="125" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="126" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="127" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="128" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="129" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="130" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="131" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="132" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="133" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="134" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="135" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="136" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="137" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="138" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="139" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="140" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="141" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="142" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="143" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="144" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="145" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="146" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="147" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="148" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="149" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="150" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="151" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="152" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="153" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="154" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="155" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="156" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="185" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="186" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="187" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="188" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="189" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="190" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="191" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="192" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="193" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="194" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="195" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="196" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="197" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="198" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="199" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="200" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="201" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="202" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="203" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="204" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="205" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="206" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="207" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="208" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="209" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="210" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="211" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="212" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="213" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
+      <Unknown index="214" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 157 158 159 160 161 162 163 164 165 166 167 168 169 170 171 172 173 174 175 176 177 178 179 180"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

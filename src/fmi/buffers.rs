@@ -172,6 +172,16 @@ pub struct Inputs {
 }
 
 impl Inputs {
+    /// The velocity command of these inputs (an unknown mode reads as following the plan:
+    /// the FMU refuses one when it is set).
+    pub fn command(&self) -> Command {
+        Command {
+            mode: CommandMode::from_code(i64::from(self.command_mode)).unwrap_or_default(),
+            velocity: self.command_velocity,
+            yaw_rate: self.command_yaw_rate,
+        }
+    }
+
     /// The core's per-cycle input (`positions`: the measured positions are connected).
     pub fn step_input(&self, contact_sensing: bool, positions: bool) -> StepInput {
         let mut wrench = [Wrench::default(); LIMB_COUNT];
@@ -190,12 +200,7 @@ impl Inputs {
             },
             measured_position: self.position.map(Vector3::from),
             positions_measured: positions,
-            command: Command {
-                // The FMU refuses an unknown mode when it is set (`Inputs::command_mode`).
-                mode: CommandMode::from_code(i64::from(self.command_mode)).unwrap_or_default(),
-                velocity: self.command_velocity,
-                yaw_rate: self.command_yaw_rate,
-            },
+            command: self.command(),
         }
     }
 }

@@ -42,6 +42,8 @@ pub struct Warnings {
     clamping: bool,
     /// A missed contact has been reported once (the hint goes with the first).
     missed_once: bool,
+    /// The velocity command is being clamped (reported when it starts).
+    command_clamping: bool,
 }
 
 impl Warnings {
@@ -78,6 +80,27 @@ impl Warnings {
             });
         }
         self.clamping = clamped;
+        let clamped = o.notices.command_clamped;
+        if clamped && !self.command_clamping {
+            logger.warning_with(|| {
+                format!(
+                    "t = {} s: the velocity command (`command.velocity.*`, `command.yawRate`) is outside the step \
+                     limits (`step.maxForward`, `step.maxBackward`, `step.maxSideways`, `step.maxTurn` over the step \
+                     duration) and is clamped to them",
+                    o.time
+                )
+            });
+        }
+        self.command_clamping = clamped;
+        if let Some((mode, at)) = o.notices.command_switch {
+            logger.event(|| {
+                format!(
+                    "t = {} s: `command.mode` = {} takes effect at the step boundary t = {at} s",
+                    o.time,
+                    mode.code()
+                )
+            });
+        }
         if let Some(m) = o.notices.missed_contact {
             let first = !self.missed_once;
             self.missed_once = true;

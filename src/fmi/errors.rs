@@ -42,6 +42,23 @@ pub fn generator_error(table: &Table, e: &GeneratorError, source: &str) -> Strin
     }
 }
 
+/// A velocity-command value the core refused when it was set: the previous command stays in
+/// force.
+pub fn command_refused(table: &Table, e: &StepError) -> String {
+    match e {
+        StepError::NonFiniteCommand { field, value } => format!(
+            "input `{}` = {value} is not finite: refused, the previous command stays in force",
+            table.fmi_name_of_core_field(field)
+        ),
+        StepError::UnknownCommandMode { value } => format!(
+            "input `{}` = {value} is not a mode (0 follow the plan, 1 walk by velocity command, 2 stop): \
+             refused, the previous command stays in force",
+            table.fmi_name_of_core_field("command.mode")
+        ),
+        other => format!("{other}"),
+    }
+}
+
 /// A control cycle the core refused before it ran; a non-finite input names its FMI
 /// variable.
 pub fn step_refused(table: &Table, e: &StepError) -> String {
@@ -52,6 +69,7 @@ pub fn step_refused(table: &Table, e: &StepError) -> String {
             value,
         } => (format!("{limb}.{component}"), value),
         StepError::NonFiniteModification { field, value } => ((*field).to_string(), value),
+        StepError::NonFiniteCommand { field, value } => ((*field).to_string(), value),
         other => return format!("control cycle refused: {other}; the step was not done"),
     };
     format!(
@@ -114,8 +132,11 @@ mod tests {
         let mut g = Generator::new(Params::default(), Plan::default_plan()).unwrap();
         let mut n = 0;
         for v in t.variables().iter().filter(|v| v.causality == Causality::Input) {
-            let Binding::RealInput(slot) = v.binding else {
-                panic!("{}: inputs are Real", v.name)
+            let slot = match v.binding {
+                Binding::RealInput(slot) => slot,
+                // `command.mode`: refused when set (test below).
+                Binding::IntegerInput(_) => continue,
+                _ => panic!("{}: inputs are Real or Integer", v.name),
             };
             let mut u = Inputs::default();
             *slot(&mut u, v.at) = f64::INFINITY;
@@ -126,6 +147,20 @@ mod tests {
             );
             n += 1;
         }
-        assert_eq!(n, 42);
+        assert_eq!(n, 45);
+    }
+
+    #[test]
+    fn bad_commands_are_named_by_their_variables() {
+        let t = Table::get();
+        let mut u = Inputs::default();
+        u.command_velocity[1] = f64::NAN;
+        let e = u.command().check().unwrap_err();
+        assert_eq!(
+            command_refused(t, &e),
+            "input `command.velocity.y` = NaN is not finite: refused, the previous command stays in force"
+        );
+        let e = crate::generator::CommandMode::from_code(7).unwrap_err();
+        assert!(command_refused(t, &e).starts_with("input `command.mode` = 7 is not a mode"));
     }
 }

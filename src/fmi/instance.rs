@@ -43,7 +43,7 @@ use super::snapshot;
 use super::state::{self, Call, State};
 use super::variables::{Binding, Causality, Table, VarType, Variability, Variable};
 use crate::generator::plan::Plan;
-use crate::generator::{Generator, Output, StepError};
+use crate::generator::{CommandMode, Generator, Output, StepError};
 use fmi_sys::fmi2;
 use std::ffi::{CStr, CString};
 use std::fmt;
@@ -52,7 +52,9 @@ use std::time::Instant;
 
 const INSTANCE_MAGIC: u64 = 0x4d43_436f_4d49_6e73; // "MCCoMIns"
 
-/// One FMU instance.
+/// One FMU instance. `repr(C)` keeps the tag `magic` in the first word, so that a foreign
+/// pointer is refused by reading that word only (however large the model grows).
+#[repr(C)]
 pub struct Instance {
     magic: u64,
     logger: Logger,
@@ -438,6 +440,7 @@ impl Instance {
         self.get_values(Call::GetInteger, VarType::Integer, vr, values, |r, v| {
             match v.binding {
                 Binding::IntegerParam(slot) => *slot(&mut r.params, v.at),
+                Binding::IntegerInput(slot) => *slot(&mut r.inputs, v.at),
                 Binding::IntegerOutput(get) => r.output.map_or(0, |o| get(o, v.at)),
                 _ => 0,
             }
@@ -448,7 +451,7 @@ impl Instance {
     pub fn get_boolean(&mut self, vr: Arg<&[u32]>, values: Arg<&mut [fmi2::fmi2Boolean]>) -> Status {
         self.get_values(Call::GetBoolean, VarType::Boolean, vr, values, |r, v| {
             fmi2::fmi2Boolean::from(match v.binding {
-                Binding::StepSwitch(slot) => *slot(&mut r.params, v.at),
+                Binding::StepSwitch(slot) | Binding::BooleanParam(slot) => *slot(&mut r.params, v.at),
                 Binding::BooleanOutput(get) => r.output.is_some_and(|o| get(o, v.at)),
                 _ => false,
             })
@@ -568,6 +571,10 @@ impl Instance {
                 _ => {}
             }
         }
+        // A bad velocity command is refused when it is set: the previous one stays in force.
+        if let Err(e) = inputs.command().check() {
+            return self.fail(call, errors::command_refused(self.table, &e));
+        }
         if let Err(msg) = self.apply_params(params) {
             return self.fail(call, msg);
         }
@@ -583,15 +590,23 @@ impl Instance {
             Err(s) => return s,
         };
         let mut params = self.model.params;
+        let mut inputs = self.model.inputs;
         for (v, x) in self.with_values(vr, values) {
-            if let Binding::IntegerParam(slot) = v.binding {
-                *slot(&mut params, v.at) = *x;
+            match v.binding {
+                Binding::IntegerParam(slot) => *slot(&mut params, v.at) = *x,
+                Binding::IntegerInput(slot) => *slot(&mut inputs, v.at) = *x,
+                _ => {}
             }
         }
-        match self.apply_params(params) {
-            Ok(()) => Status::Ok,
-            Err(msg) => self.fail(call, msg),
+        // An unknown command mode is refused when it is set (the core's codes).
+        if let Err(e) = CommandMode::from_code(i64::from(inputs.command_mode)) {
+            return self.fail(call, errors::command_refused(self.table, &e));
         }
+        if let Err(msg) = self.apply_params(params) {
+            return self.fail(call, msg);
+        }
+        self.model.inputs = inputs;
+        Status::Ok
     }
 
     /// `fmi2SetBoolean`.
@@ -600,13 +615,27 @@ impl Instance {
             Ok(args) => args,
             Err(s) => return s,
         };
+        let mut params = self.model.params;
+        let mut core = false;
         for (v, x) in self.with_values(vr, values) {
-            if let Binding::StepSwitch(slot) = v.binding {
+            match v.binding {
                 // Only enters the per-cycle input: no validation, no rebuild needed.
-                *slot(&mut self.model.params, v.at) = *x != 0;
+                Binding::StepSwitch(slot) => *slot(&mut params, v.at) = *x != 0,
+                Binding::BooleanParam(slot) => {
+                    *slot(&mut params, v.at) = *x != 0;
+                    core = true;
+                }
+                _ => {}
             }
         }
-        Status::Ok
+        if !core {
+            self.model.params = params;
+            return Status::Ok;
+        }
+        match self.apply_params(params) {
+            Ok(()) => Status::Ok,
+            Err(msg) => self.fail(Call::SetBoolean, msg),
+        }
     }
 
     /// `fmi2SetString`: `plan` before initialization ends is buffered (read at
@@ -910,4 +939,22 @@ struct Reader<'a> {
     inputs: Inputs,
     output: Option<&'a Output>,
     diagnostics: Diagnostics,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression: the tag check of a foreign pointer (`fmi2Terminate` on a 256-byte buffer
+    /// in tests/fmu_master.rs) read the tag where Rust's layout had put it, past the end of
+    /// the buffer once the model grew (SIGSEGV). `repr(C)` keeps it in the first word.
+    #[test]
+    fn the_tags_are_the_first_words() {
+        assert_eq!(std::mem::offset_of!(Instance, magic), 0);
+        assert_eq!(std::mem::offset_of!(FmuState, magic), 0);
+        assert!(
+            std::mem::size_of::<Instance>() > 256,
+            "the case the regression is about"
+        );
+    }
 }

@@ -63,10 +63,11 @@ impl Model {
     }
 }
 
-/// An FMU state (`fmi2FMUstate` points to one).
+/// An FMU state (`fmi2FMUstate` points to one); `repr(C)`: the tag is the first word.
 #[derive(Clone, Debug)]
+#[repr(C)]
 pub struct FmuState {
-    magic: u64,
+    pub(super) magic: u64,
     model: Model,
 }
 

@@ -14,8 +14,10 @@ const MAGIC: [u8; 8] = *b"MCCoMFMU";
 /// Bumped whenever the serialized state changes layout: 2 = CRC-32 frame ([`FRAME`]) and
 /// per-node contact parts in the generator window; 3 = no wall-clock time in the state (two
 /// identical runs serialize identical bytes), the plan's lowest pendulum, the outputs'
-/// notices and measured normal forces, the force distribution's warm start.
-pub const VERSION: u32 = 3;
+/// notices and measured normal forces, the force distribution's warm start; 4 = contact yaw,
+/// the footstep generator (commanded path, generated phases' storage, phase base), limb
+/// orientations and idle paths, the command inputs and footstep parameters.
+pub const VERSION: u32 = 4;
 /// Bytes before the postcard payload.
 pub const FRAME: usize = 8;
 

@@ -174,10 +174,14 @@ pub enum Binding {
     /// Boolean parameter that only enters the per-cycle input: set at once, no conversion,
     /// no rebuild of the generator.
     StepSwitch(fn(&mut ParamValues, At) -> &mut bool),
+    /// Boolean parameter of the core: its slot in the parameter buffer.
+    BooleanParam(fn(&mut ParamValues, At) -> &mut bool),
     /// The `plan` String parameter (see [`plan_source`]).
     Plan,
     /// Real input: its slot in the input buffer.
     RealInput(fn(&mut Inputs, At) -> &mut f64),
+    /// Integer input: its slot in the input buffer.
+    IntegerInput(fn(&mut Inputs, At) -> &mut i32),
     /// Real output of the generator.
     RealOutput(fn(&Output, At) -> f64),
     /// Integer output of the generator.
@@ -197,6 +201,8 @@ impl PartialEq for Binding {
             (Binding::RealParam(a), Binding::RealParam(b)) => same(a, b),
             (Binding::IntegerParam(a), Binding::IntegerParam(b)) => same(a, b),
             (Binding::StepSwitch(a), Binding::StepSwitch(b)) => same(a, b),
+            (Binding::BooleanParam(a), Binding::BooleanParam(b)) => same(a, b),
+            (Binding::IntegerInput(a), Binding::IntegerInput(b)) => same(a, b),
             (Binding::RealInput(a), Binding::RealInput(b)) => same(a, b),
             (Binding::RealOutput(a), Binding::RealOutput(b)) => same(a, b),
             (Binding::IntegerOutput(a), Binding::IntegerOutput(b)) => same(a, b),
@@ -218,8 +224,10 @@ impl Binding {
             | Binding::RealOutput(_)
             | Binding::ComputeTime
             | Binding::ComputeTimeMax => VarType::Real,
-            Binding::IntegerParam(_) | Binding::IntegerOutput(_) => VarType::Integer,
-            Binding::StepSwitch(_) | Binding::BooleanOutput(_) => VarType::Boolean,
+            Binding::IntegerParam(_) | Binding::IntegerInput(_) | Binding::IntegerOutput(_) => {
+                VarType::Integer
+            }
+            Binding::StepSwitch(_) | Binding::BooleanParam(_) | Binding::BooleanOutput(_) => VarType::Boolean,
             Binding::Plan => VarType::String,
         }
     }
@@ -227,10 +235,12 @@ impl Binding {
     /// The causality of a variable with this binding.
     pub const fn causality(self) -> Causality {
         match self {
-            Binding::RealParam(_) | Binding::IntegerParam(_) | Binding::StepSwitch(_) | Binding::Plan => {
-                Causality::Parameter
-            }
-            Binding::RealInput(_) => Causality::Input,
+            Binding::RealParam(_)
+            | Binding::IntegerParam(_)
+            | Binding::StepSwitch(_)
+            | Binding::BooleanParam(_)
+            | Binding::Plan => Causality::Parameter,
+            Binding::RealInput(_) | Binding::IntegerInput(_) => Causality::Input,
             Binding::RealOutput(_)
             | Binding::IntegerOutput(_)
             | Binding::BooleanOutput(_)
@@ -245,9 +255,10 @@ impl Binding {
         Some(match self {
             Binding::RealParam(slot) => Start::Real(*slot(&mut p, at)),
             Binding::IntegerParam(slot) => Start::Integer(*slot(&mut p, at)),
-            Binding::StepSwitch(slot) => Start::Boolean(*slot(&mut p, at)),
+            Binding::StepSwitch(slot) | Binding::BooleanParam(slot) => Start::Boolean(*slot(&mut p, at)),
             Binding::Plan => Start::String(plan_source::START.to_string()),
             Binding::RealInput(slot) => Start::Real(*slot(&mut i, at)),
+            Binding::IntegerInput(slot) => Start::Integer(*slot(&mut i, at)),
             _ => return None,
         })
     }
@@ -717,6 +728,185 @@ const LIMB_OUTPUTS: &[Row] = &[
     .xyz(),
 ];
 
+// ---- steerable walking (issue 12) ----------------------------------------------------
+
+/// Parameters of the footstep generator (VR 40..).
+const COMMAND_PARAMETERS: &[Row] = &[
+    integer_param(
+        "command.gait",
+        40,
+        "footsteps.gait",
+        |p, _| &mut p.gait,
+        "Gait of the footsteps generated from velocity commands: 0 biped, 1 quadruped trot (diagonal pairs foot + opposite hand, two-limb support 0.6/0.4, four-limb support 0.3/0.2) with the plan's hand contacts; a change applies from the next step boundary (tunable).",
+    ),
+    param(
+        "gait.singleSupport",
+        41,
+        Some("s"),
+        "footsteps.single_support",
+        |p, _| &mut p.single_support,
+        "Nominal single-support duration of a generated biped step, 0.2 to 3 s (tunable).",
+    ),
+    param(
+        "gait.doubleSupport",
+        42,
+        Some("s"),
+        "footsteps.double_support",
+        |p, _| &mut p.double_support,
+        "Nominal double-support duration of a generated biped step, 0.05 to 3 s (tunable).",
+    ),
+    param(
+        "gait.trotTwoLimbSupport",
+        43,
+        Some("s"),
+        "footsteps.trot_two_limb",
+        |p, _| &mut p.trot_two_limb,
+        "Nominal two-limb support duration of a generated trot step, 0.2 to 3 s (tunable).",
+    ),
+    param(
+        "gait.trotFourLimbSupport",
+        44,
+        Some("s"),
+        "footsteps.trot_four_limb",
+        |p, _| &mut p.trot_four_limb,
+        "Nominal four-limb support duration of a generated trot step, 0.05 to 3 s (tunable).",
+    ),
+    param(
+        "step.width",
+        45,
+        Some("m"),
+        "footsteps.step_width",
+        |p, _| &mut p.step_width,
+        "Nominal step width: lateral distance of the feet's centres in a generated stance, 0.05 to 1 m (tunable).",
+    ),
+    param(
+        "step.maxForward",
+        46,
+        Some("m"),
+        "footsteps.max_forward",
+        |p, _| &mut p.max_forward,
+        "Largest forward displacement of the base per generated step, 0 to 1 m; command.velocity.x is clamped to it over the step duration (tunable).",
+    ),
+    param(
+        "step.maxBackward",
+        47,
+        Some("m"),
+        "footsteps.max_backward",
+        |p, _| &mut p.max_backward,
+        "Largest backward displacement of the base per generated step, 0 to 1 m (tunable).",
+    ),
+    param(
+        "step.maxSideways",
+        48,
+        Some("m"),
+        "footsteps.max_sideways",
+        |p, _| &mut p.max_sideways,
+        "Largest sideways displacement of the base per generated step, 0 to 0.5 m (tunable).",
+    ),
+    param(
+        "step.maxTurn",
+        49,
+        Some("rad"),
+        "footsteps.max_turn",
+        |p, _| &mut p.max_turn,
+        "Largest turn of the base per generated step, 0 to 1.5 rad; command.yawRate is clamped to it over the step duration (tunable).",
+    ),
+    param(
+        "step.minSeparation",
+        50,
+        Some("m"),
+        "footsteps.min_separation",
+        |p, _| &mut p.min_separation,
+        "Smallest lateral distance of a landing foot's centre from the standing foot's, in the standing foot's frame, 0 to 1 m (above step.width it widens every stance; the soles are kept disjoint too) (tunable).",
+    ),
+    Row::new(
+        "idleLimbsFollowBase",
+        51,
+        None,
+        Some("footsteps.idle_follow_base"),
+        Binding::BooleanParam(|p, _| &mut p.idle_follow_base),
+        "true: in plan mode too, a limb without a pending landing follows its idlePose relative to the base (always so while walking by command); false: it parks 0.1 m above its last or next contact (tunable).",
+    ),
+];
+
+/// Idle poses per limb (VR 60 + 3·limb).
+const IDLE_POSE: &[Row] = &[param(
+    "{limb}.idlePose.{axis}",
+    60,
+    Some("m"),
+    "footsteps.idle_pose.{limb_plan}.{axis}",
+    |p, at| &mut p.idle_pose[at.limb][at.i],
+    "Pose of the {limb_text} relative to the base when it has no pending landing (base frame: origin at the CoM, x along base.yaw, z up), {axis}, -2 to 2 m (tunable).",
+)
+.xyz()];
+
+/// Velocity-command inputs (VR 150..).
+const COMMAND_INPUTS: &[Row] = &[
+    Row::new(
+        "command.mode",
+        150,
+        None,
+        Some("command.mode"),
+        Binding::IntegerInput(|u, _| &mut u.command_mode),
+        "0 follow the plan (default); 1 walk by the velocity command (footsteps generated on a receding horizon); 2 stop: finish the current step, close the feet and stand. A switch takes effect at the next step boundary that can still be changed; any other value is refused and the previous command stays in force.",
+    ),
+    input(
+        "command.velocity.{axis}",
+        151,
+        "m/s",
+        "command.velocity.{axis}",
+        |u, at| &mut u.command_velocity[at.i],
+        "Commanded base velocity in the base frame (x forward along base.yaw, y left), {axis}; clamped to the step limits over the step duration (reported once); a non-finite value is refused.",
+    )
+    .times(2),
+    input(
+        "command.yawRate",
+        153,
+        "rad/s",
+        "command.yawRate",
+        |u, _| &mut u.command_yaw_rate,
+        "Commanded base yaw rate (positive: turning left); clamped to step.maxTurn over the step duration; a non-finite value is refused.",
+    ),
+];
+
+/// Base yaw outputs (VR 240..).
+const BASE_OUTPUTS: &[Row] = &[
+    output(
+        "base.yaw",
+        240,
+        Some("rad"),
+        |o, _| o.base_yaw,
+        "Base (waist) yaw reference: the mean of the two feet's yaws (unwrapped, continuous through turns; the swing foot's yaw follows a cubic time law).",
+    ),
+    output(
+        "base.yawRate",
+        241,
+        Some("rad/s"),
+        |o, _| o.base_yaw_rate,
+        "Rate of base.yaw.",
+    ),
+];
+
+/// Orientation outputs per limb (VR 320 + 50·limb).
+const LIMB_ORIENTATION: &[Row] = &[
+    output(
+        "{limb}.orientation.{quat}",
+        320,
+        None,
+        |o, at| o.limbs[at.limb].orientation[at.i],
+        "Reference orientation of the {limb_text} (limb frame to world) as a unit quaternion, {quat}: the contact's (normal and yaw) while in contact, a slerp with a cubic time law during the swing, the landing orientation during the approach.",
+    )
+    .times(4),
+    output(
+        "{limb}.angularVelocity.{axis}",
+        324,
+        Some("rad/s"),
+        |o, at| o.limbs[at.limb].angular_velocity[at.i],
+        "Reference angular velocity of the {limb_text} (world frame), {axis}; zero at lift-off and landing.",
+    )
+    .xyz(),
+];
+
 /// A block of rows in ModelVariables order.
 #[derive(Clone, Copy, Debug)]
 pub enum Block {
@@ -747,6 +937,17 @@ pub const BLOCKS: &[Block] = &[
     Block::PerLimb {
         stride: 50,
         rows: LIMB_OUTPUTS,
+    },
+    Block::Rows(COMMAND_PARAMETERS),
+    Block::PerLimb {
+        stride: 3,
+        rows: IDLE_POSE,
+    },
+    Block::Rows(COMMAND_INPUTS),
+    Block::Rows(BASE_OUTPUTS),
+    Block::PerLimb {
+        stride: 50,
+        rows: LIMB_ORIENTATION,
     },
 ];
 
@@ -782,11 +983,13 @@ pub struct Variable {
 }
 
 const AXES: [&str; 3] = ["x", "y", "z"];
+const QUATERNION: [&str; 4] = ["w", "x", "y", "z"];
 
 /// Fill a name or description template (see the module doc).
 fn fill(template: &str, limb: Option<Limb>, i: usize) -> String {
     let mut s = template
         .replace("{axis}", AXES.get(i).copied().unwrap_or("?"))
+        .replace("{quat}", QUATERNION.get(i).copied().unwrap_or("?"))
         .replace("{n}", &(i + 1).to_string())
         .replace("{i}", &i.to_string());
     if let Some(l) = limb {
@@ -870,7 +1073,7 @@ pub struct Unit {
 }
 
 /// Every unit used by the table (written to `UnitDefinitions`).
-pub const UNITS: [Unit; 9] = [
+pub const UNITS: [Unit; 11] = [
     Unit {
         name: "kg",
         kg: 1,
@@ -933,6 +1136,21 @@ pub const UNITS: [Unit; 9] = [
         m: 0,
         s: 1,
         factor: 1e-6,
+    },
+    // Angles are dimensionless in SI.
+    Unit {
+        name: "rad",
+        kg: 0,
+        m: 0,
+        s: 0,
+        factor: 1.0,
+    },
+    Unit {
+        name: "rad/s",
+        kg: 0,
+        m: 0,
+        s: -1,
+        factor: 1.0,
     },
 ];
 
@@ -1079,11 +1297,12 @@ mod tests {
     #[test]
     fn table_is_well_formed() {
         let t = Table::from_variables(build_variables()).expect("table");
-        // 18 parameters, 30 + 12 inputs, 28 scalar outputs + 4 limbs x 17.
+        // 18 + 12 footstep + 4 x 3 idle-pose parameters, 30 + 12 + 4 command inputs, 28 + 2
+        // base-yaw scalar outputs + 4 limbs x (17 + 7 orientation).
         let count = |c| t.variables().iter().filter(|v| v.causality == c).count();
-        assert_eq!(count(Causality::Parameter), 18);
-        assert_eq!(count(Causality::Input), 42);
-        assert_eq!(count(Causality::Output), 28 + 4 * 17);
+        assert_eq!(count(Causality::Parameter), 18 + 12 + 12);
+        assert_eq!(count(Causality::Input), 42 + 4);
+        assert_eq!(count(Causality::Output), 28 + 2 + 4 * (17 + 7));
         for v in t.variables() {
             assert_eq!(t.by_vr(v.vr).map(|x| &x.name), Some(&v.name));
             assert_eq!(t.by_name(&v.name).map(|x| x.vr), Some(v.vr), "{}", v.name);
@@ -1125,6 +1344,10 @@ mod tests {
                     *x = if *x == 0.0 { 0.5 } else { *x * 0.5 };
                 }
                 Binding::IntegerParam(slot) => *slot(&mut p, v.at) += 1,
+                Binding::BooleanParam(slot) => {
+                    let x = slot(&mut p, v.at);
+                    *x = !*x;
+                }
                 Binding::StepSwitch(_) | Binding::Plan => {
                     assert_eq!(v.variability, Variability::Tunable, "{}", v.name);
                     assert!(v.core_field.is_none(), "{} is not a core parameter", v.name);
@@ -1158,6 +1381,7 @@ mod tests {
                 Binding::RealParam(s) => *s(p, v.at) = k,
                 Binding::IntegerParam(s) => *s(p, v.at) = k as i32,
                 Binding::RealInput(s) => *s(u, v.at) = k,
+                Binding::IntegerInput(s) => *s(u, v.at) = k as i32,
                 _ => k -= 1.0,
             }
         };
@@ -1168,6 +1392,7 @@ mod tests {
                 Binding::RealParam(s) => *s(&mut p, v.at),
                 Binding::IntegerParam(s) => f64::from(*s(&mut p, v.at)),
                 Binding::RealInput(s) => *s(&mut u, v.at),
+                Binding::IntegerInput(s) => f64::from(*s(&mut u, v.at)),
                 _ => continue,
             };
             k += 1.0;
@@ -1202,6 +1427,8 @@ mod tests {
             v.iter_mut().for_each(|x| *x = next());
         }
         o.omega = [next(), next()];
+        o.base_yaw = next();
+        o.base_yaw_rate = next();
         o.phase_start = next();
         o.phase_time_left = next();
         o.timing_shift = next();
@@ -1215,6 +1442,8 @@ mod tests {
             ] {
                 v.iter_mut().for_each(|x| *x = next());
             }
+            l.angular_velocity.iter_mut().for_each(|x| *x = next());
+            l.orientation.iter_mut().for_each(|x| *x = next());
         }
         let mut seen = std::collections::HashMap::new();
         for v in Table::get().variables() {
@@ -1247,6 +1476,10 @@ mod tests {
         assert_eq!(read("leftHand.velocity.y"), o.limbs[2].velocity.y);
         assert_eq!(read("rightHand.moment.z"), o.limbs[3].wrench.moment.z);
         assert_eq!(read("rightFoot.ratio.x"), o.limbs[1].ratio.x);
+        assert_eq!(read("base.yaw"), o.base_yaw);
+        assert_eq!(read("leftHand.orientation.w"), o.limbs[2].orientation[0]);
+        assert_eq!(read("rightFoot.orientation.z"), o.limbs[1].orientation[3]);
+        assert_eq!(read("rightHand.angularVelocity.y"), o.limbs[3].angular_velocity.y);
     }
 
     #[test]

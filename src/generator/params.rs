@@ -143,8 +143,9 @@ pub struct FootstepParams {
     /// Largest turn of the base per step \[rad\], in [0, 1.5]. Default 0.4.
     pub max_turn: f64,
     /// Smallest lateral distance of a landing foot's centre from the standing foot's, in the
-    /// standing foot's frame \[m\], in [0, step_width]. Default 0.16 (a 2 cm gap between the
-    /// built-in 0.14 m wide soles). The soles are also kept disjoint.
+    /// standing foot's frame \[m\], in [0, 1] (above `step_width` it widens every stance).
+    /// Default 0.16 (a 2 cm gap between the built-in 0.14 m wide soles). The soles are also
+    /// kept disjoint.
     pub min_separation: f64,
     /// Limbs without a pending landing follow their [`Self::idle_pose`] relative to the base
     /// in plan mode too (in command modes they always do). Default false: plan mode parks
@@ -292,12 +293,6 @@ impl FootstepParams {
         for (field, v, lo, hi, msg) in ranges {
             check(field, v, (lo..=hi).contains(&v), msg)?;
         }
-        check(
-            "footsteps.min_separation",
-            f.min_separation,
-            f.min_separation <= f.step_width,
-            "must be at most footsteps.step_width (the nominal stance would violate it)",
-        )?;
         for (l, pose) in f.idle_pose.iter().enumerate() {
             for (a, &v) in pose.iter().enumerate() {
                 check(
