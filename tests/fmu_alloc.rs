@@ -127,3 +127,83 @@ fn do_step_does_not_allocate() {
         "heap allocations during 1500 communication steps"
     );
 }
+
+/// A 60 s walk by velocity command through the C API (turns, command changes, stops and a
+/// restart; `command.*` set every step): neither `fmi2SetInteger`/`fmi2SetReal`,
+/// `fmi2DoStep` nor `fmi2GetReal` allocates, the generated phases included.
+#[test]
+fn command_walk_through_the_c_api_does_not_allocate() {
+    let t = Table::get();
+    let vr = |n: &str| t.by_name(n).unwrap().vr;
+    let outputs: Vec<u32> = t
+        .variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect();
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    let name = CString::new("alloc-command").unwrap();
+    let guid = CString::new(guid_of_built_in()).unwrap();
+    let (mode_vr, vel_vr) = (
+        vr("command.mode"),
+        [
+            vr("command.velocity.x"),
+            vr("command.velocity.y"),
+            vr("command.yawRate"),
+        ],
+    );
+    let script = |t: f64| -> (i32, [f64; 3]) {
+        match t {
+            t if t < 12.0 => (1, [0.2, 0.0, 0.3]),
+            t if t < 20.0 => (1, [0.1, -0.05, -0.2]),
+            t if t < 26.0 => (2, [0.0; 3]),
+            t if t < 45.0 => (1, [-0.05, 0.05, 0.25]),
+            _ => (2, [0.0; 3]),
+        }
+    };
+    unsafe {
+        let c = fmi2Instantiate(
+            name.as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
+        let sensing = t.by_name("contactSensing").unwrap().vr;
+        assert_eq!(fmi2SetBoolean(c, &sensing, 1, &0), fmi2Status_fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status_fmi2OK);
+        let mut out = vec![0.0; outputs.len()];
+        let dt = 0.005;
+        let steps = 12_000;
+        let mut statuses = Vec::with_capacity(4 * steps);
+        let (_, n) = counted(|| {
+            for k in 0..steps {
+                let time = k as f64 * dt;
+                let (mode, v) = script(time);
+                statuses.push(fmi2SetInteger(c, &mode_vr, 1, &mode));
+                statuses.push(fmi2SetReal(c, vel_vr.as_ptr(), 3, v.as_ptr()));
+                statuses.push(fmi2DoStep(c, time, dt, 1));
+                statuses.push(fmi2GetReal(c, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()));
+            }
+        });
+        assert!(statuses.iter().all(|&s| s == fmi2Status_fmi2OK));
+        let yaw = t.by_name("base.yaw").unwrap().vr;
+        let mut psi = 0.0;
+        assert_eq!(fmi2GetReal(c, &yaw, 1, &mut psi), fmi2Status_fmi2OK);
+        fmi2FreeInstance(c);
+        eprintln!("60 s command walk through the C API: {n} allocations, final base yaw {psi}");
+        assert!(psi > 3.0, "the walk turned: {psi}");
+        assert_eq!(n, 0, "{n} heap allocations in the command walk");
+    }
+}

@@ -74,6 +74,11 @@ fn checked(
         }
         out.push(o);
     }
+    // The generated phases obey every rule of the plan format (nested contact sets, limbs
+    // in contact do not slide, ratios sum to 1, disjoint soles, step lengths).
+    if let Err(e) = g.plan().validate() {
+        panic!("the working plan is not a valid plan: {e}");
+    }
     (out, seen)
 }
 
@@ -769,4 +774,58 @@ fn starting_from_standing_waits_for_no_phase_and_converges() {
         "{seen:?}"
     );
     let _ = PI;
+}
+
+#[test]
+fn a_gait_change_lands_the_hands_and_lifts_them_again() {
+    let mut g = default_gen(Params::default());
+    let mut p = g.params().clone();
+    let (_, seen) = checked(&mut g, 6.0, |_| walk(0.15, 0.0, 0.1), None);
+    assert!(seen.window < 1e-12);
+    // Trot from the next step boundary: the hands swing from beside the hips while the
+    // feet share the load, land at the hand placement about the base, and the trot goes on.
+    p.footsteps.gait = Gait::Trot;
+    g.set_params(p.clone()).unwrap();
+    let (out, seen) = checked(&mut g, 16.0, |_| walk(0.15, 0.0, 0.1), None);
+    let first_hand = out
+        .iter()
+        .position(|o| o.limbs[2].in_contact && o.limbs[3].in_contact)
+        .unwrap();
+    let o = &out[first_hand];
+    assert!(
+        !out[first_hand - 1].limbs[2].in_contact,
+        "both hands land at once"
+    );
+    assert!(o.limbs.iter().all(|l| l.in_contact), "a four-limb support");
+    for (h, y) in [(2usize, 0.25), (3, -0.25)] {
+        let (s, c) = o.base_yaw.sin_cos();
+        let mid = (o.limbs[0].position + o.limbs[1].position).xy() * 0.5;
+        let d = o.limbs[h].position.xy() - mid;
+        let local = Vector2::new(c * d.x + s * d.y, -s * d.x + c * d.y);
+        // Relative to the feet's midpoint the placement differs by the last step's offset.
+        assert!(
+            (local.x - 0.45).abs() < 0.2 && (local.y - y).abs() < 0.05,
+            "hand {h}: {local:?}"
+        );
+    }
+    assert!(out.last().unwrap().limbs.iter().filter(|l| l.in_contact).count() >= 2);
+    assert!(
+        seen.window < 1e-12 && seen.zmp > 0.0 && seen.dv <= A_MAX * DT,
+        "{seen:?}"
+    );
+    // Back to biped: the hands lift off in a double support and follow the base again.
+    p.footsteps.gait = Gait::Biped;
+    g.set_params(p).unwrap();
+    let (out, seen) = checked(&mut g, 26.0, |_| walk(0.15, 0.0, 0.1), None);
+    let o = out.last().unwrap();
+    assert!(!o.limbs[2].in_contact && !o.limbs[3].in_contact);
+    let d = o.limbs[2].position - o.com;
+    assert!(
+        (d.norm() - (0.25f64.powi(2) + 0.2f64.powi(2)).sqrt()).abs() < 1e-9,
+        "hand beside the hip: {d:?}"
+    );
+    assert!(
+        seen.window < 1e-12 && seen.zmp > 0.0 && seen.dv <= A_MAX * DT,
+        "{seen:?}"
+    );
 }
