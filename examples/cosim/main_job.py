@@ -4,14 +4,16 @@
 
 (``bash .ci/main-job`` installs what is needed, builds both FMUs and the Rust master, then
 runs this.) Scenario 2 (the default plan on seeded random 1 cm blocks) with the Rust
-master (speed, CSV) and the fmpy loop (speed, same numbers); scenarios 1, 3 with fmpy;
-scenario 4 (20 seeds) with the Rust master. Writes the CSV results to target/cosim/,
+master (speed, CSV) and the fmpy loop (speed, same numbers); scenarios 1, 3 and 5 (an
+S-curve by velocity commands on random blocks) with fmpy; scenario 4 (20 seeds) with the
+Rust master. Writes the CSV results to target/cosim/,
 the PNG plots to target/cosim/plots/ and the summary to target/cosim/summary.txt (never
 into the checkout), and prints the summary. ``bash .ci/refresh-plots`` runs it with
 ``--plots docs/plots --summary docs/plots/summary.txt`` to refresh the committed plots.
 """
 
 import argparse
+import math
 import re
 import subprocess
 import sys
@@ -154,6 +156,37 @@ def main(argv=None):
                 extra_contacts=[(x.limb, x.position[:2])
                                 for x in analysis.landings(res3, new_plan, t_from=ch.t_swap)])
 
+    # ---- scenario 5 --------------------------------------------------------------------------
+    sc5 = scenarios.scurve(args.seed)
+    res5 = master_fmpy.simulate(sc5.stop, sc5.gen_params(), sc5.plant_params, step=scenarios.STEP,
+                                events=sc5.events)
+    res5.write_csv(out / "scenario5_fmpy.csv")
+    vertices = plan_mod.load().vertices
+    s5 = evaluate.summarize_command(sc5, res5, vertices, mu)
+    t1, t2 = sc5.notes["t1"], sc5.notes["t2"]
+    gx, gy, gyaw = s5["goal"]
+    say()
+    say(f"== scenario 5: S-curve by velocity commands on random 1 cm blocks (seed {args.seed}): "
+        f"{scenarios.S_SPEED} m/s turning left at {scenarios.S_YAW_RATE} rad/s, right from t = {t1} s, "
+        f"stop at t = {t2} s")
+    say(f"landings {s5['contacts_made']}/{s5['landings']} made, missed {s5['missed']}; single supports "
+        f"{min(s5['single_supports']):.3f}..{max(s5['single_supports']):.3f} s (nominal 0.9 s); "
+        f"landing heights: {sum(1 for h in s5['landing_heights'] if h > 0.005)} on a block, "
+        f"{sum(1 for h in s5['landing_heights'] if h <= 0.005)} on the floor; feet turned up to "
+        f"{math.degrees(s5['turned']):.0f} deg")
+    say(f"stop pose (commands integrated) ({gx:.3f}, {gy:.3f}) m, yaw {gyaw:.3f} rad: final CoM "
+        f"{s5['goal_error'] * 1e3:.3f} mm from it, base yaw error {s5['yaw_error']:.2e} rad")
+    say(f"ZMP of the measured wrenches outside the turned support polygon {s5['zmp_max_outside'] * 1e3:.3f} mm, "
+        f"limb CoP outside its polygon {s5['cop_max_outside'] * 1e3:.3f} mm; friction excess "
+        f"{s5['friction_excess']:.3g} N; slips {s5['slips']}; QP failures {s5['qp_failures']}; "
+        f"success {s5['success']}")
+    plots.top_view_command(res5, vertices, plot_dir / "scenario5_scurve_top_view.png",
+                           "Scenario 5: S-curve by velocity commands on random 1 cm blocks (turned soles)",
+                           events=[(t1, "turn right"), (t2, "stop")])
+    plots.fig8(res5, plot_dir / "scenario5_fig8_com_zmp.png",
+               "Scenario 5: CoM / ZMP of the S-curve (world x, y)",
+               events=[(t1, "turn right"), (t2, "stop")])
+
     # ---- scenario 4 --------------------------------------------------------------------------
     summaries = {}
     t0 = time.perf_counter()
@@ -177,7 +210,7 @@ def main(argv=None):
     summary.write_text("\n".join(lines) + "\n")
     say()
     say(f"CSV in {out}, plots in {plot_dir}, summary in {summary}")
-    return 0 if (s2["success"] and s1["success"] and ok == len(summaries)) else 1
+    return 0 if (s2["success"] and s1["success"] and s5["success"] and ok == len(summaries)) else 1
 
 
 def _after(res, t0):

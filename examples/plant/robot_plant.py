@@ -17,8 +17,9 @@ What it models, for the four limbs ``leftFoot``, ``rightFoot``, ``leftHand``,
   Integer rather than a String so that every master can set it (fmpy's SSP runner
   cannot set String parameters);
 * the height under a foot is the highest terrain point under its sole (centre and the four
-  corners of a ``soleLength`` x ``soleWidth`` rectangle, no yaw); under a hand, the terrain
-  height at the hand's point;
+  corners of a ``soleLength`` x ``soleWidth`` rectangle turned by the foot's orientation, the
+  generator's ``<foot>.orientation.*`` quaternion output: a turned sole touches where its
+  corners are); under a hand, the terrain height at the hand's point;
 * a limb on the terrain reports a contact wrench (force in the world frame, moment about
   the limb position):
   - while it stands (the generator's ``<limb>.inContact`` is true): the commanded wrench
@@ -59,8 +60,12 @@ IN_PER_LIMB = 9
 OUT_PER_LIMB = IN_PER_LIMB
 N_OUT = OUT_PER_LIMB * len(LIMBS) + 3
 # Real inputs: the per-limb blocks, the CoM reference (3), the limbs' vertical reference
-# velocities (4).
-N_IN = N_OUT + len(LIMBS)
+# velocities (4), the feet's orientation quaternions (w, x, y, z each; start 1, 0, 0, 0).
+FEET_NAMES = ("leftFoot", "rightFoot")
+QUAT = ("w", "x", "y", "z")
+N_ORIENT = N_OUT + len(LIMBS)
+N_IN = N_ORIENT + 4 * len(FEET_NAMES)
+IDENTITY = (1.0, 0.0, 0.0, 0.0)
 
 ZERO6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 LIMB_SLOTS = tuple((i, IN_PER_LIMB * i, FEET[i]) for i in range(len(LIMBS)))
@@ -173,14 +178,24 @@ class Terrain:
                 h += dz
         return h
 
-    def height_under(self, x, y, half_length, half_width):
+    def height_under(self, x, y, half_length, half_width, q=IDENTITY):
         """Highest terrain point under a (2 half_length) x (2 half_width) sole at (x, y)
-        (centre and corners); a point when both halves are 0."""
+        (centre and corners), the sole turned by the unit quaternion ``q`` = (w, x, y, z)
+        (its corners projected on the ground); a point when both halves are 0."""
         h = self.height(x, y)
         if half_length > 0.0 or half_width > 0.0:
+            if q == IDENTITY:
+                for sx in (-half_length, half_length):
+                    for sy in (-half_width, half_width):
+                        h = max(h, self.height(x + sx, y + sy))
+                return h
+            w, qx, qy, qz = q
+            # First two rows of the rotation matrix of q.
+            r00, r01 = 1.0 - 2.0 * (qy * qy + qz * qz), 2.0 * (qx * qy - w * qz)
+            r10, r11 = 2.0 * (qx * qy + w * qz), 1.0 - 2.0 * (qx * qx + qz * qz)
             for sx in (-half_length, half_length):
                 for sy in (-half_width, half_width):
-                    h = max(h, self.height(x + sx, y + sy))
+                    h = max(h, self.height(x + r00 * sx + r01 * sy, y + r10 * sx + r11 * sy))
         return h
 
 
@@ -214,12 +229,14 @@ class RobotPlant(Fmi2Slave):
         self.comTimeConstant = 0.0
         # ---- signals ---------------------------------------------------------------
         self._u = [0.0] * N_IN  # real inputs, see IN_PER_LIMB
+        for f in range(len(FEET_NAMES)):
+            self._u[N_ORIENT + 4 * f] = 1.0  # identity orientation
         self._standing = [False] * len(LIMBS)  # <limb>.ref.inContact
         self._y = [0.0] * N_OUT  # real outputs, see OUT_PER_LIMB
         self._touching = [False] * len(LIMBS)
         self.slips = 0
         self._rest = [0.0] * len(LIMBS)  # penetration d0 while last standing [m]
-        self._geo = [(math.nan, math.nan, 0.0)] * len(LIMBS)  # (x, y, terrain height) per limb
+        self._geo = [(math.nan, math.nan, 0.0, IDENTITY)] * len(LIMBS)  # (x, y, height, q) per limb
         self._ground = None
         self._z_top = 0.0
         self._in_init = False
@@ -266,6 +283,12 @@ class RobotPlant(Fmi2Slave):
             self._u_vrs.append(self._register_in(
                 f"{limb}.ref.velocity.z", N_OUT + i,
                 f"Vertical reference velocity of the {limb} (generator output {limb}.velocity.z)."))
+        for f, foot in enumerate(FEET_NAMES):
+            for c, comp in enumerate(QUAT):
+                self._u_vrs.append(self._register_in(
+                    f"{foot}.ref.orientation.{comp}", N_ORIENT + 4 * f + c,
+                    f"Reference orientation of the {foot} as a unit quaternion, {comp} (generator output "
+                    f"{foot}.orientation.{comp}; start: upright, no yaw): turns the sole for the terrain contact."))
         self._b_vrs = []
         for i, limb in enumerate(LIMBS):
             self._b_vrs.append(self._register_bool_in(i, limb))
@@ -427,8 +450,11 @@ class RobotPlant(Fmi2Slave):
                     name = f"{LIMBS[i]}.ref.{what}.{AXES[r % 3]}"
                 elif k < N_OUT:
                     name = f"com.ref.{AXES[k - IN_PER_LIMB * len(LIMBS)]}"
-                else:
+                elif k < N_ORIENT:
                     name = f"{LIMBS[k - N_OUT]}.ref.velocity.z"
+                else:
+                    f, c = divmod(k - N_ORIENT, 4)
+                    name = f"{FEET_NAMES[f]}.ref.orientation.{QUAT[c]}"
                 raise ValueError(f"input `{name}` is not finite ({v})")
 
     def _update(self, h, init):
@@ -455,15 +481,16 @@ class RobotPlant(Fmi2Slave):
                 continue
             px = u[b]
             py = u[b + 1]
+            q = tuple(u[N_ORIENT + 4 * i:N_ORIENT + 4 * i + 4]) if foot else IDENTITY
             g = geo[i]
-            if g[0] == px and g[1] == py:
+            if g[0] == px and g[1] == py and g[3] == q:
                 zg = g[2]
             else:
                 if foot:
-                    zg = self._ground.height_under(px, py, 0.5 * self.soleLength, 0.5 * self.soleWidth)
+                    zg = self._ground.height_under(px, py, 0.5 * self.soleLength, 0.5 * self.soleWidth, q)
                 else:
                     zg = self._ground.height(px, py)
-                geo[i] = (px, py, zg)
+                geo[i] = (px, py, zg, q)
             pen = zg - pz
             if pen < -TOUCH_TOL:
                 touching[i] = False

@@ -72,3 +72,9 @@ def uneven_run(fmus):
 def online_run(fmus):
     sc = scenarios.online()
     return sc, _run(sc)
+
+
+@pytest.fixture(scope="session")
+def scurve_run(fmus):
+    sc = scenarios.scurve(seed=1)
+    return sc, _run(sc)

@@ -1,6 +1,6 @@
 """Golden co-simulation results: the §IV scenarios through the Rust master (scenarios 1, 2
-and three seeds of 4) and through the fmpy loop (scenario 3, whose online events only the
-Python masters drive), pinned bit for bit as SHA-256 of the CSV (every value in shortest
+and three seeds of 4) and through the fmpy loop (scenarios 3 and 5, whose online events and
+velocity commands only the Python masters drive), pinned bit for bit as SHA-256 of the CSV (every value in shortest
 round-trip form), so that a refactoring can prove it changed nothing (issue 9).
 
 A deliberate behaviour change regenerates tests/golden/cosim.txt with
@@ -38,6 +38,10 @@ def test_scenarios_are_unchanged(master, fmus, tmp_path):  # noqa: F811
     res = master_fmpy.simulate(sc.stop, sc.gen_params(), sc.plant_params, step=scenarios.STEP, events=sc.events)
     res.write_csv(tmp_path / "s3.csv")
     got["scenario3_online_fmpy"] = _sha(tmp_path / "s3.csv")
+    sc = scenarios.scurve(1)
+    res = master_fmpy.simulate(sc.stop, sc.gen_params(), sc.plant_params, step=scenarios.STEP, events=sc.events)
+    res.write_csv(tmp_path / "s5.csv")
+    got["scenario5_scurve_fmpy"] = _sha(tmp_path / "s5.csv")
     text = "".join(f"{k} {v}\n" for k, v in got.items())
     if os.environ.get("GOLDEN_BLESS"):
         GOLDEN.write_text(text)

@@ -133,6 +133,25 @@ def test_sole_touches_the_highest_point_under_it(plant):
     assert p.out("leftFoot", "position")[2] == pytest.approx(0.02)
 
 
+def test_a_turned_sole_touches_where_its_corners_are(plant):
+    # A +2 cm region from x = 0.08 on: at (0, 0) the corners (0.12, +-0.07) of an upright
+    # sole (0.24 x 0.14) reach it; turned by 90 degrees about z (the generator's orientation
+    # quaternion) its corners are at x = +-0.07 and it stands on the floor; turned by 180
+    # degrees it reaches the region again.
+    p = plant(terrain=1, steps="0.08 0.2 -0.2 0.2 0.02", soleLength=0.24, soleWidth=0.14)
+    park_all(p)
+    p.init()
+    heights = []
+    for yaw in (0.0, math.pi / 2, math.pi):
+        q = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+        for c, v in zip("wxyz", q, strict=True):
+            p.i.set(f"leftFoot.ref.orientation.{c}", v)
+        p.ref("leftFoot", pos=(0.0, 0.0, -0.5))
+        p.step()
+        heights.append(p.out("leftFoot", "position")[2])
+    assert heights == [pytest.approx(0.02, abs=1e-12), 0.0, pytest.approx(0.02, abs=1e-12)]
+
+
 def test_landing_spring_damper_standing_wrench_and_lift_off(plant):
     k, c = 1.0e5, 1.0e3
     p = plant(terrain=0, stiffness=k, damping=c, friction=0.5)

@@ -20,8 +20,8 @@ def loaded(fmus):
 def test_csv_matches_the_code_and_extends_the_kinematic_table():
     table = connections.table()
     assert connections.read_csv(CONNECTIONS_CSV) == table
-    assert table[:len(base.table())] == base.table()
-    extra = table[len(base.table()):]
+    assert table[:len(base.core_table())] == base.core_table()
+    extra = table[len(base.core_table()):]
     assert sum(connections.is_optional(c) for c in extra) == 12
     assert len(extra) == 8 + 3 + 12
 

@@ -56,9 +56,30 @@ def outside_distance(point, hull):
     return 0.0 if (inside and n > 2) else best
 
 
-def polygon_world(center, vertices):
-    """Contact polygon of a limb at ``center`` (limb frame = world axes, no yaw in plans)."""
-    return [(center[0] + vx, center[1] + vy) for vx, vy in vertices]
+def polygon_world(center, vertices, q=None):
+    """Contact polygon of a limb at ``center``, turned by the unit quaternion ``q`` = (w, x,
+    y, z) of the limb's orientation (the generator's ``<limb>.orientation.*``; ``None``: the
+    limb frame has the world axes) and projected on the ground."""
+    if q is None:
+        return [(center[0] + vx, center[1] + vy) for vx, vy in vertices]
+    w, qx, qy, qz = q
+    r00, r01 = 1.0 - 2.0 * (qy * qy + qz * qz), 2.0 * (qx * qy - w * qz)
+    r10, r11 = 2.0 * (qx * qy + w * qz), 1.0 - 2.0 * (qx * qx + qz * qz)
+    return [(center[0] + r00 * vx + r01 * vy, center[1] + r10 * vx + r11 * vy) for vx, vy in vertices]
+
+
+def orientation(res, g, k):
+    """The generator's orientation quaternion of limb ``g`` at row ``k``, or ``None`` when
+    the result has no orientation outputs (an older generator)."""
+    if f"generator.{g}.orientation.w" not in res.columns:
+        return None
+    return tuple(float(res.gen(f"{g}.orientation.{c}")[k]) for c in "wxyz")
+
+
+def heading(q):
+    """The heading of an orientation quaternion (w, x, y, z): its x axis in the ground plane [rad]."""
+    w, x, y, z = q
+    return math.atan2(2.0 * (x * y + w * z), 1.0 - 2.0 * (y * y + z * z))
 
 
 @dataclass
@@ -200,7 +221,7 @@ def zmp_check(res, plan_vertices, k_from=1):
             fz = res.plant(f"{g}.force.z")[k]
             if fz > 0.0:
                 c = (res.gen(f"{g}.position.x")[k], res.gen(f"{g}.position.y")[k])
-                poly = polygon_world(c, plan_vertices[limb])
+                poly = polygon_world(c, plan_vertices[limb], orientation(res, g, k))
                 pts += poly
                 loaded.append(g)
                 cop = (c[0] - res.plant(f"{g}.moment.y")[k] / fz, c[1] + res.plant(f"{g}.moment.x")[k] / fz)
@@ -218,6 +239,51 @@ def zmp_check(res, plan_vertices, k_from=1):
         fvg = max(fvg, math.hypot(zx - gz[0], zy - gz[1]))
         gvp = max(gvp, math.hypot(gz[0] - res.gen("plannedZmp.x")[k], gz[1] - res.gen("plannedZmp.y")[k]))
     return ZmpCheck(worst[0], worst[1], cop_worst, gen_worst, fvg, gvp, n - k_from, airborne)
+
+
+@dataclass
+class CommandLanding:
+    """A landing of a walk by velocity command (the steps are the generator's, not a plan's)."""
+    limb: str  # plan name
+    time: float  # the cycle in which the generator took the contact (inContact turned on)
+    detected: bool  # the generator's contactDetected then
+    touching: bool  # the plant's limb touched the terrain then
+    position: tuple  # the plant's actual limb position then
+    reference: tuple  # the generator's contact position (after the landing correction)
+    yaw: float  # heading of the generator's orientation of the limb then [rad]
+
+
+def command_landings(res):
+    """Every landing of a run: a limb whose ``inContact`` turns on, with what the plant and
+    the generator saw in that row."""
+    out = []
+    t = res.time
+    for limb, g in zip(LIMBS, G_LIMBS, strict=True):
+        on = res.gen(f"{g}.inContact") > 0.5
+        for k in np.nonzero(on[1:] & ~on[:-1])[0] + 1:
+            q = orientation(res, g, k)
+            out.append(CommandLanding(
+                limb, float(t[k]),
+                bool(res.gen(f"{g}.contactDetected")[k] > 0.5),
+                bool(res.plant(f"{g}.touching")[k] > 0.5),
+                tuple(float(res.plant(f"{g}.position.{a}")[k]) for a in "xyz"),
+                tuple(float(res.gen(f"{g}.position.{a}")[k]) for a in "xyz"),
+                heading(q) if q is not None else 0.0,
+            ))
+    return sorted(out, key=lambda x: x.time)
+
+
+def single_supports(res, t_from=None, t_to=None):
+    """Durations [s] of the completed phases in which exactly one foot stands (the biped
+    swing phases), from the generator's phase spans."""
+    out = []
+    spans = phase_spans(res, t_from, t_to)
+    for s, nxt in pairwise(spans):
+        k = int(np.searchsorted(res.time, s.switch))
+        feet = sum(res.gen(f"{g}.inContact")[k] > 0.5 for g in G_LIMBS[:2])
+        if feet == 1 and nxt.phase == s.phase + 1:
+            out.append(s.duration)
+    return out
 
 
 def friction_excess(res, mu, k_from=1):

@@ -2,7 +2,9 @@
 
 generator -> plant, per limb: reference position and vertical velocity, commanded force
 and moment, planned contact flag; and the CoM reference. plant -> generator, per limb: the measured contact
-force and moment. ``examples/cosim/connections.csv`` holds the same table for the Rust
+force and moment. Last, generator -> plant: the feet's orientation quaternions (the plant
+turns the soles for the terrain contact; not in :func:`core_table`, which the MuJoCo plant,
+whose feet do not yaw, extends). ``examples/cosim/connections.csv`` holds the same table for the Rust
 master (``python -m mcc_cosim.connections`` rewrites it; a test checks they agree).
 """
 
@@ -19,8 +21,22 @@ Connection = namedtuple("Connection", "source source_var target target_var type"
 HEADER = ["source", "source_variable", "target", "target_variable", "type"]
 
 
+FEET = ("leftFoot", "rightFoot")
+QUAT = ("w", "x", "y", "z")
+
+
 def table():
-    """All connections, in a fixed order."""
+    """All connections, in a fixed order: :func:`core_table` and the feet's orientations."""
+    out = core_table()
+    for foot in FEET:
+        for c in QUAT:
+            out.append(Connection(GENERATOR, f"{foot}.orientation.{c}", PLANT, f"{foot}.ref.orientation.{c}", "Real"))
+    return out
+
+
+def core_table():
+    """The connections every plant of this project takes (positions, wrenches, contact flags,
+    CoM, vertical velocities; measured wrenches back)."""
     out = []
     for limb in LIMBS:
         for what in ("position", "force", "moment"):

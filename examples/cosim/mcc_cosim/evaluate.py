@@ -74,3 +74,57 @@ def summarize(plan, res, mu=0.7):
         and math.isfinite(s["goal_error"])
     )
     return s
+
+
+def summarize_command(sc, res, plan_vertices, mu=0.7):
+    """Scenario 5 (steps generated from velocity commands): the scenario-2 criteria without a
+    plan to compare with: every landing made (the plant's limb touched and the generator
+    detected it when it took the contact), none missed, single supports within the timing
+    margin of their nominal 0.9 s, the final CoM at rest over the stop pose (the commands
+    integrated, :meth:`scenarios.CommandScript.base_pose`), the base yaw the commanded one,
+    the ZMP of the measured wrenches inside the turned support polygon and every force in its
+    friction pyramid, no NaN, no QP failure."""
+    script = sc.notes["script"]
+    lands = analysis.command_landings(res)
+    singles = analysis.single_supports(res)
+    z = analysis.zmp_check(res, plan_vertices)
+    friction, _ = analysis.friction_excess(res, mu)
+    nan = analysis.nan_columns(res)
+    gx, gy, gyaw = script.base_pose(sc.notes["t2"])
+    com = np.array([res.plant(f"com.{a}")[-1] for a in "xy"])
+    vel = np.array([res.gen(f"comVel.{a}")[-1] for a in "xy"])
+    s = {
+        "landings": len(lands),
+        "contacts_made": sum(1 for x in lands if x.touching and x.detected),
+        "missed": int(res.gen("missedContacts")[-1]),
+        "single_supports": singles,
+        "max_abs_shift": max((abs(d - 0.9) for d in singles), default=0.0),
+        "total_shift": float(res.gen("timingShift")[-1]),
+        "goal": (gx, gy, gyaw),
+        "goal_error": float(np.hypot(com[0] - gx, com[1] - gy)),
+        "final_speed": float(np.hypot(*vel)),
+        "yaw_error": float(res.gen("base.yaw")[-1] - gyaw),
+        "nan_columns": nan,
+        "zmp_max_outside": z.max_outside,
+        "cop_max_outside": z.max_cop_outside,
+        "generated_zmp_max_outside": z.max_generated_outside,
+        "friction_excess": friction,
+        "slips": int(res.plant("slips")[-1]),
+        "qp_failures": int(np.sum(res.gen("qpStatus") >= 2)),
+        "landing_heights": [x.position[2] for x in lands],
+        "turned": max(abs(x.yaw) for x in lands) if lands else 0.0,
+    }
+    s["success"] = (
+        s["landings"] > 0
+        and s["contacts_made"] == s["landings"]
+        and s["missed"] == 0
+        and s["max_abs_shift"] <= MARGIN + 1e-9
+        and s["goal_error"] < GOAL_TOLERANCE
+        and abs(s["yaw_error"]) < 1e-6
+        and not nan
+        and z.max_outside <= ZMP_TOLERANCE
+        and z.max_cop_outside <= ZMP_TOLERANCE
+        and friction <= 1e-9
+        and s["qp_failures"] == 0
+    )
+    return s

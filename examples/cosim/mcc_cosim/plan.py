@@ -27,6 +27,7 @@ class Contact:
     position: tuple
     ratio: object
     vertices: list
+    yaw: float = 0.0  # [rad] rotation about the normal (issue 12)
 
 
 @dataclass
@@ -75,7 +76,7 @@ def parse(text):
         contacts = {}
         for limb, c in p.get("contacts", {}).items():
             contacts[limb] = Contact(tuple(float(v) for v in c["position"]), c.get("ratio"),
-                                     c.get("vertices", verts[limb]))
+                                     c.get("vertices", verts[limb]), float(c.get("yaw", 0.0)))
         phases.append(Phase(dur, float(p.get("min", dur - margin)), float(p.get("max", dur + margin)),
                             p.get("com_height"), contacts))
     return Plan(float(d["initial_com_height"]), float(d.get("step_height", 0.05)), phases, verts)

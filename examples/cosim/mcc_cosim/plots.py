@@ -161,3 +161,40 @@ def sweep(summaries, path, title):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def top_view_command(res, vertices, path, title, events=()):
+    """Top view of a walk by velocity command: every footprint (and hand print) at its
+    landing, turned by the generator's orientation of the limb, the initial stance, the CoM,
+    the generated ZMP and the ZMP of the measured wrenches; markers where the commands
+    changed."""
+    z = wrench_zmp_series(res)
+    fig, ax = plt.subplots(figsize=(9, 7.5))
+    prints = [(limb, 0) for limb in LIMBS if res.gen(f"{FMI[limb]}.inContact")[0] > 0.5]
+    t = res.time
+    for x in analysis.command_landings(res):
+        prints.append((x.limb, int(np.searchsorted(t, x.time))))
+    for limb, k in prints:
+        g = FMI[limb]
+        c = (res.gen(f"{g}.position.x")[k], res.gen(f"{g}.position.y")[k])
+        poly = analysis.polygon_world(c, vertices[limb], analysis.orientation(res, g, k))
+        ax.add_patch(Polygon(poly, closed=True, fill=False, ec=COLORS[limb], lw=0.9))
+    ax.plot(res.gen("zmp.x"), res.gen("zmp.y"), color="tab:orange", lw=0.8, label="generated ZMP")
+    ax.plot(z[:, 0], z[:, 1], color="tab:green", lw=0.6, alpha=0.7, label="ZMP of the measured wrenches")
+    ax.plot(res.gen("com.x"), res.gen("com.y"), color="k", lw=1.4, label="CoM")
+    for te, name in events:
+        k = int(np.searchsorted(t, te))
+        ax.plot(res.gen("com.x")[k], res.gen("com.y")[k], "o", color="tab:purple", ms=6)
+        ax.annotate(name, (res.gen("com.x")[k], res.gen("com.y")[k]), textcoords="offset points",
+                    xytext=(6, 6), color="tab:purple", fontsize=8)
+    for limb in LIMBS[:2]:
+        ax.plot([], [], color=COLORS[limb], label=limb.replace("_", " ") + " (turned sole at landing)")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

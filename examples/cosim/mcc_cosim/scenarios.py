@@ -9,9 +9,15 @@
    of the next phase's duration through the ``modification.*`` inputs, and a new plan
    swapped in through the ``plan`` parameter.
 4. ``sweep``: scenario 2 for 20 terrain seeds.
+5. ``scurve``: an S-curve walked by velocity commands from the master on seeded random 1 cm
+   blocks (issue 12): from standing, 0.2 m/s forward turning left, at ``t1`` turning right,
+   at ``t2`` stop; the generator generates every step (turned feet: the plant turns the
+   soles for the terrain contact).
 """
 
+import math
 from dataclasses import dataclass, field
+from itertools import pairwise
 
 from . import plan as _plan
 
@@ -110,3 +116,65 @@ def online():
 
 
 SWEEP_SEEDS = tuple(range(1, 21))
+
+
+class CommandScript:
+    """Velocity commands set by the master before given steps (scenario 5): ``changes`` is a
+    list of (time, mode, vx, vy, yaw rate); the first is in force from the start (also set
+    as generator inputs before initialization, :meth:`initial`)."""
+
+    def __init__(self, changes):
+        self.changes = list(changes)
+        self.log = []
+
+    def initial(self):
+        _, mode, vx, vy, w = self.changes[0]
+        return {"command.mode": mode, "command.velocity.x": vx, "command.velocity.y": vy, "command.yawRate": w}
+
+    def __call__(self, master, k, t):
+        for tc, mode, vx, vy, w in self.changes[1:]:
+            if abs(t - tc) < 0.5 * STEP:
+                g = master.generator
+                g.set("command.mode", mode)
+                g.set("command.velocity.x", vx)
+                g.set("command.velocity.y", vy)
+                g.set("command.yawRate", w)
+                self.log.append((t, mode, vx, vy, w))
+
+    def base_pose(self, t_end, start=(0.0, 0.0, 0.0)):
+        """The commanded base pose (x, y, yaw) at ``t_end``: the commands integrated exactly
+        along circular arcs while walking (mode 1) from the cycle each one arrives; frozen
+        when stopped (what the generator's stop closes the feet about)."""
+        x, y, psi = start
+        spans = self.changes + [(t_end, None, 0.0, 0.0, 0.0)]
+        for (t0, mode, vx, vy, w), (t1, *_) in pairwise(spans):
+            if mode != 1 or t1 <= t0:
+                continue
+            tau = t1 - t0
+            a = w * tau
+            if abs(a) < 1e-12:
+                dx, dy = vx * tau, vy * tau
+            else:
+                s_, c_ = math.sin(a) / w, (1.0 - math.cos(a)) / w
+                dx, dy = s_ * vx - c_ * vy, c_ * vx + s_ * vy
+            x += math.cos(psi) * dx - math.sin(psi) * dy
+            y += math.sin(psi) * dx + math.cos(psi) * dy
+            psi += a
+        return x, y, psi
+
+
+S_SPEED = 0.2  # [m/s]
+S_YAW_RATE = 0.25  # [rad/s]
+S_TIMES = (9.0, 17.0)  # command changes [s]: turn right, stop
+
+
+def scurve(seed=1, t1=S_TIMES[0], t2=S_TIMES[1], settle=5.0):
+    script = CommandScript([
+        (0.0, 1, S_SPEED, 0.0, S_YAW_RATE),
+        (t1, 1, S_SPEED, 0.0, -S_YAW_RATE),
+        (t2, 2, 0.0, 0.0, 0.0),
+    ])
+    s = Scenario("scurve", "", {"terrain": 2, "seed": int(seed)}, stop=round(t2 + settle, 3),
+                 generator_params=script.initial(), events=[script],
+                 notes={"seed": seed, "script": script, "t1": t1, "t2": t2})
+    return s

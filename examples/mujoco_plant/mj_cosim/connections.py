@@ -1,5 +1,6 @@
-"""The MuJoCo plant's connection table: the kinematic plant's table
-(``mcc_cosim.connections.table()``, every row applies unchanged) plus the reference
+"""The MuJoCo plant's connection table: the kinematic plant's core table
+(``mcc_cosim.connections.core_table()``, every row applies unchanged; not the feet's
+orientations: the MuJoCo feet do not yaw, so this plant cannot walk turned steps) plus the reference
 velocities in x/y and of the CoM, and the measured limb positions for the generator's
 ``<limb>.measured.position.*`` inputs (issue 13, generator change (b)).
 
@@ -26,7 +27,7 @@ MEASURED_POSITIONS_PARAMETER = "measuredPositionsConnected"
 
 
 def table():
-    out = list(base.table())
+    out = list(base.core_table())
     for limb in LIMBS:
         for ax in ("x", "y"):
             out.append(Connection(GENERATOR, f"{limb}.velocity.{ax}", PLANT, f"{limb}.ref.velocity.{ax}", "Real"))
