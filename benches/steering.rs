@@ -85,7 +85,9 @@ fn distribution(case: &str, n: usize) -> (f64, f64, f64) {
 fn steering(c: &mut Criterion) {
     for case in ["plan_mode", "command_mode", "command_changes"] {
         let (mean, p99, max) = distribution(case, 20_000);
-        println!("steer/{case}/{F}: 20000 single cycles: mean {mean:.2} us, p99 {p99:.2} us, max {max:.1} us");
+        println!(
+            "steer/{case}/{F}: 20000 single cycles: mean {mean:.2} us, p99 {p99:.2} us, max {max:.1} us"
+        );
     }
     let mut group = c.benchmark_group("steer");
     group

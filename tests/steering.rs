@@ -829,3 +829,51 @@ fn a_gait_change_lands_the_hands_and_lifts_them_again() {
         "{seen:?}"
     );
 }
+
+#[test]
+fn stop_in_plan_mode_closes_the_feet_biped_and_trot() {
+    // Mid-biped (5 s) and mid-trot (14 s) of the bundled plan: the current step is
+    // finished, the feet (and in the trot the hands) are closed about the base of the last
+    // landed foot, and the robot stands with the CoM at rest over its support.
+    for (t_stop, limbs) in [(5.0, 2usize), (14.0, 4)] {
+        let mut g = default_gen(Params::default());
+        let (out, seen) = checked(
+            &mut g,
+            t_stop + 10.0,
+            |t| if t < t_stop { Command::default() } else { stop() },
+            None,
+        );
+        assert_eq!(seen.switches.len(), 1);
+        let (m, at, now) = seen.switches[0];
+        assert_eq!(m, CommandMode::Stop);
+        assert!(
+            at > now && at < now + 2.5,
+            "stop boundary {at} for a stop at {now}"
+        );
+        let o = out.last().unwrap();
+        assert_eq!(o.limbs.iter().filter(|l| l.in_contact).count(), limbs);
+        let (lr, h) = stance(o);
+        let b = g.stop_target().unwrap();
+        let want = Vector2::new(-b.yaw.sin(), b.yaw.cos()) * 0.2;
+        assert!((lr - want).norm() < 1e-9, "closed: {lr:?}");
+        assert!(h.iter().all(|h| wrap(h - b.yaw).abs() < 1e-9));
+        // At rest over the centre of the support (ratio-weighted: feet 0.3 / hands 0.2 in
+        // the four-limb support).
+        let ph = &g.plan().phases[g.phase_index()];
+        let centre: Vector2<f64> = ph
+            .contacts
+            .iter()
+            .flatten()
+            .map(|c| c.position.xy() * c.ratio.z)
+            .sum();
+        assert!(
+            (o.com.xy() - centre).norm() < 1e-3 && o.com_vel.norm() < 1e-3,
+            "{:?} vs {centre:?}",
+            o.com
+        );
+        assert!(
+            seen.window < 1e-12 && seen.feasible > -1e-9 && seen.dv <= A_MAX * DT,
+            "{seen:?}"
+        );
+    }
+}

@@ -36,7 +36,8 @@
 //! twice the nominal support duration. A gait change adds the transition (hands lift off
 //! in a double support; or hands swing during a double support and land in a four-limb
 //! support). A plan waypoint beyond the boundary that the plan was ramping to becomes a
-//! waypoint of the first new phase; any CoM-height difference at now is blended out
+//! waypoint of the first new phase ending at or after the plan's own time for it (or of the
+//! last phase generated then); any CoM-height difference at now is blended out
 //! ([`HeightOffset`], as a replan does). Every other generated phase keeps the CoM height.
 //!
 //! # Storage and the window
@@ -864,7 +865,11 @@ impl Footsteps {
             .rev()
             .find_map(|p| p.com_height)
             .unwrap_or(plan.initial_com_height);
-        let z_next = plan.phases[j + 1..].iter().find_map(|p| p.com_height);
+        // The next waypoint beyond the boundary and when the plan reached it.
+        let z_next = (j + 1..plan.phases.len())
+            .find(|&k| plan.phases[k].com_height.is_some())
+            .and_then(|k| Some((plan.phases[k].com_height?, schedule.end(k))))
+            .filter(|(z, _)| z.to_bits() != z_last.to_bits());
         let z_old = height_at(plan, &schedule.timeline, t - schedule.origin);
         let b_old = ratio::boundary_ratios(plan, j + 1);
         schedule.truncate(j + 1);
@@ -873,6 +878,7 @@ impl Footsteps {
         }
         self.cursor = cursor;
         let mut first = true;
+        let mut waypoint = z_next;
         loop {
             if schedule.room() == 0 {
                 break;
@@ -887,13 +893,18 @@ impl Footsteps {
             let Some(mut phase) = self.cursor.next(&cx) else {
                 break;
             };
-            if first {
-                if let Some(z) = z_next.filter(|z| z.to_bits() != z_last.to_bits()) {
-                    phase.com_height = Some(z);
-                }
-                first = false;
+            first = false;
+            // The ramp keeps its course: the waypoint goes on the first new phase ending at
+            // or after the plan's own time for it (the cursor's time is that phase's end).
+            if let Some((z, _)) = waypoint.filter(|&(_, at)| self.cursor.time >= at - EPS) {
+                phase.com_height = Some(z);
+                waypoint = None;
             }
             schedule.push(phase);
+        }
+        if let Some((z, _)) = waypoint {
+            // The plan reached it later than the horizon generated now: at its end.
+            schedule.set_last_waypoint(z);
         }
         let plan = &schedule.plan;
         let mut from = t_b;

@@ -97,6 +97,14 @@ impl Schedule {
         true
     }
 
+    /// Give the last phase the CoM height waypoint `z` \[m\].
+    pub fn set_last_waypoint(&mut self, z: f64) {
+        if let Some(p) = self.plan.phases.last_mut() {
+            p.com_height = Some(z);
+            self.timeline.mark_last_waypoint();
+        }
+    }
+
     /// Keep the first `n` phases.
     pub fn truncate(&mut self, n: usize) {
         self.plan.phases.truncate(n);

@@ -140,6 +140,21 @@ impl Timeline {
         }
     }
 
+    /// The last phase now carries a CoM height waypoint (the caches follow).
+    pub(super) fn mark_last_waypoint(&mut self) {
+        let n = self.len();
+        if n == 0 || self.has_waypoint(n - 1) {
+            return;
+        }
+        self.wp_next[n - 1] = n - 1;
+        for k in (0..n - 1).rev() {
+            if self.wp_next[k] != NONE {
+                break;
+            }
+            self.wp_next[k] = n - 1;
+        }
+    }
+
     /// Phase `k` carries a waypoint (per the caches: `wp_next[k] == k`).
     fn has_waypoint(&self, k: usize) -> bool {
         self.wp_next.get(k) == Some(&k)
