@@ -50,6 +50,24 @@ impl CommandMode {
 }
 
 /// The velocity command of one cycle (part of [`super::StepInput`]).
+///
+/// ```
+/// use multicontact_com::{Generator, Params, Plan, StepInput};
+/// use multicontact_com::generator::{Command, CommandMode};
+///
+/// let mut g = Generator::new(Params::default(), Plan::default_plan()).unwrap();
+/// let walk = StepInput {
+///     command: Command { mode: CommandMode::Walk, velocity: [0.2, 0.0], yaw_rate: 0.2 },
+///     ..StepInput::default()
+/// };
+/// for _ in 0..2000 {
+///     g.step(&walk).unwrap(); // 10 s of a circle of radius v / ω = 1 m
+/// }
+/// // The footsteps follow the commanded base: 0.2 rad/s for the 10 s, less the steps not
+/// // landed yet (the base yaw is the mean of the feet's yaws).
+/// assert!(g.commanded_base(g.time()).yaw > 1.99);
+/// assert!(g.output().base_yaw > 1.5 && g.output().base_yaw < 2.0);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Command {
     /// Mode; [`CommandMode::Plan`] (the default) ignores the velocities.
