@@ -877,3 +877,26 @@ fn stop_in_plan_mode_closes_the_feet_biped_and_trot() {
         );
     }
 }
+
+#[test]
+fn a_serialized_command_walk_continues_bit_for_bit_without_allocating_more_storage() {
+    use multicontact_com::fmi::snapshot::{decode, encode, encoded_len};
+    let cmd = |t: f64| {
+        if t < 12.0 {
+            walk(0.2, 0.05, 0.2)
+        } else {
+            walk(0.1, 0.0, -0.3)
+        }
+    };
+    let mut g = default_gen(Params::default());
+    run(&mut g, 9.0, cmd, |_, _| {});
+    let mut bytes = vec![0u8; encoded_len("test", &g).unwrap()];
+    encode("test", &g, &mut bytes).unwrap();
+    let mut h: Generator = decode("test", &bytes).unwrap();
+    // The restored generator has the reserve of the original (no reallocation later).
+    assert_eq!(h.plan().phases.capacity(), g.plan().phases.capacity());
+    let a = run(&mut g, 20.0, cmd, |_, _| {});
+    let b = run(&mut h, 20.0, cmd, |_, _| {});
+    assert_eq!(a, b);
+    assert_eq!(h.command_mode(), CommandMode::Walk);
+}

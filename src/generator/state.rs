@@ -149,8 +149,9 @@ impl<'de> Deserialize<'de> for Generator {
             capacity: 0,
         };
         // The generated phases' storage, as the serialized generator had it (never more than
-        // a generator of these parameters reserves).
-        let most = schedule.len() + 2 * super::footsteps::horizon_phases(&w.params);
+        // a generator of these parameters can reserve for the longest plan).
+        let most =
+            super::plan::MAX_PHASES.max(schedule.len()) + 2 * super::footsteps::horizon_phases(&w.params);
         schedule.reserve(w.capacity.min(most));
         Ok(Generator {
             params: w.params,
