@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{29f014cc-8f79-d954-2231-9b99f2e91d3b}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{f0443b7e-5fac-a176-cf53-862a98e9de2f}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MultiContactCoM" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -765,7 +765,7 @@
       <Real unit="m" start="-0.2"/>
     </ScalarVariable>
     <!-- index 181 -->
-    <ScalarVariable name="command.mode" valueReference="150" description="0 follow the plan (default); 1 walk by the velocity command (footsteps generated on a receding horizon); 2 stop: finish the current step, close the feet and stand. A switch takes effect at the next step boundary that can still be changed; any other value is refused and the previous command stays in force." causality="input" variability="continuous">
+    <ScalarVariable name="command.mode" valueReference="150" description="0 follow the plan (default); 1 walk by the velocity command (footsteps generated on a receding horizon); 2 stop: finish the current step, close the feet and stand. A switch takes effect at the next step boundary that can still be changed; any other value is refused and the previous command stays in force." causality="input" variability="discrete">
       <Integer start="0"/>
     </ScalarVariable>
     <!-- index 182 -->

@@ -174,6 +174,13 @@ fn structure_follows_the_fmi2_rules() {
             "input" => {
                 assert!(t.attrs.contains_key("start"));
                 assert!(!v.attrs.contains_key("initial"), "no initial for inputs");
+                // FMI 2.0: only Real variables may be continuous (an Integer input once was).
+                let want = if t.name == "Real" {
+                    "continuous"
+                } else {
+                    "discrete"
+                };
+                assert_eq!(v.attrs["variability"], want, "{}", v.attrs["name"]);
             }
             "output" => {
                 assert!(!t.attrs.contains_key("start"), "calculated outputs have no start");

@@ -8,7 +8,7 @@
 //! * type and causality from the kind of [`Binding`]; `initial` from the causality;
 //! * variability: a parameter is `fixed` exactly when the core refuses to change its field
 //!   during a run ([`Params::is_fixed`], the list `Params::validate_change` checks), else
-//!   `tunable`; inputs and Real outputs are `continuous`, other outputs `discrete`;
+//!   `tunable`; Real inputs and outputs are `continuous`, other inputs and outputs `discrete`;
 //! * start values: the binding read on the start buffers ([`ParamValues::initial`], i.e.
 //!   [`Params::default`], and zero inputs), so the core and the FMU cannot disagree;
 //! * the get/set dispatch of `instance` calls the binding; the core's errors are
@@ -1014,8 +1014,9 @@ impl Row {
             let variability = match (b.causality(), b.ty(), &core_field) {
                 (Causality::Parameter, _, Some(f)) if Params::is_fixed(f) => Variability::Fixed,
                 (Causality::Parameter, _, _) => Variability::Tunable,
-                (Causality::Input, _, _) | (Causality::Output, VarType::Real, _) => Variability::Continuous,
-                (Causality::Output, _, _) => Variability::Discrete,
+                (Causality::Input | Causality::Output, VarType::Real, _) => Variability::Continuous,
+                // FMI 2.0: only Real variables are continuous.
+                (Causality::Input | Causality::Output, _, _) => Variability::Discrete,
             };
             Variable {
                 name: fill(self.name, limb, i),
