@@ -58,7 +58,7 @@ fn every_core_parameter_is_in_the_readme_parameter_table() {
     let text = readme();
     let table = section(&text, "## Parameters (`generator::params::Params`)");
     let fields = param_fields();
-    assert_eq!(fields.len(), 12, "{fields:?}");
+    assert_eq!(fields.len(), 13, "{fields:?}");
     for f in fields {
         assert!(
             table.contains(&format!("| `{f}`")),
