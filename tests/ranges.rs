@@ -8,13 +8,9 @@
 mod common;
 use common::PlanText;
 use multicontact_com::generator::plan::{MAX_STEP_LENGTH, MAX_STEP_RISE};
-use multicontact_com::{Generator, Output, Params, Plan, StepInput, LIMB_COUNT};
+use multicontact_com::{Generator, Output, Params, Plan, StepInput};
 use nalgebra::Vector3;
 use proptest::prelude::*;
-
-/// Largest horizontal distance of the CoM from the centre of the contacts in force [m]: the
-/// longest step the ranges allow (1.5 m between supports, plus a landing offset of 0.5 m).
-const MAX_COM_DISTANCE: f64 = 2.0;
 
 fn physical(o: &Output, min_h: f64) -> Result<(), String> {
     let finite = o
@@ -44,27 +40,9 @@ fn physical(o: &Output, min_h: f64) -> Result<(), String> {
     if !finite {
         return Err(format!("t = {}: a non-finite output: {o:?}", o.time));
     }
-    let on: Vec<&Vector3<f64>> = (0..LIMB_COUNT)
-        .filter(|&i| o.limbs[i].in_contact)
-        .map(|i| &o.limbs[i].position)
-        .collect();
-    if on.is_empty() {
-        return Err(format!("t = {}: no contact in force", o.time));
-    }
-    let centre = on.iter().fold(Vector3::zeros(), |s, p| s + *p) / on.len() as f64;
-    let d = (o.com.xy() - centre.xy()).norm();
-    // The virtual pendulum of eq. 18, per axis: z_G − Σ α p_z.
-    let h = [0, 1].map(|a| {
-        o.com.z
-            - (0..LIMB_COUNT)
-                .map(|i| o.limbs[i].ratio[a] * o.limbs[i].position.z)
-                .sum::<f64>()
-    });
-    if d > MAX_COM_DISTANCE || !h.iter().all(|&h| h >= min_h - 1e-9 && h <= 5.0) {
-        return Err(format!(
-            "t = {}: CoM {:?} is {d:.3} m from the contacts' centre {:?}, pendulum heights {h:?}",
-            o.time, o.com, centre
-        ));
+    // The core's envelope (also what a restored FMU state must be inside).
+    if let Some(why) = o.outside_envelope(min_h) {
+        return Err(format!("t = {}: {why}", o.time));
     }
     Ok(())
 }

@@ -92,6 +92,10 @@ impl Model {
         if let Some(g) = &self.generator {
             g.check_restored()
                 .map_err(|e| format!("its generator is inconsistent: {e}"))?;
+            let min_h = g.params().min_pendulum_height;
+            if let Some(why) = g.output().outside_envelope(min_h) {
+                return Err(format!("its output is not physical: {why}"));
+            }
             let mut trial = g.clone();
             let input = crate::generator::StepInput::default();
             let stepped =
@@ -106,10 +110,26 @@ impl Model {
             if let Some(field) = crate::generator::first_non_finite(&trial) {
                 return Err(format!("its generator steps to a non-finite value `{field}`"));
             }
+            // Forged magnitudes that are still finite grow to infinity within a few cycles; no
+            // output of an accepted plan and input comes near this (positions ≤ 1000 m, times
+            // ≤ 3.6e7 s, forces ≤ 3e4 N, velocities and accelerations far below).
+            if let Some(why) = trial.output().outside_envelope(min_h) {
+                return Err(format!(
+                    "its generator steps to an output that is not physical: {why}"
+                ));
+            }
+            if let Some(field) = crate::generator::first_real_beyond(trial.output(), MAX_OUTPUT_MAGNITUDE) {
+                return Err(format!(
+                    "its generator steps to an output `{field}` beyond {MAX_OUTPUT_MAGNITUDE:e} (SI units)"
+                ));
+            }
         }
         Ok(())
     }
 }
+
+/// Largest magnitude of any output of a restored generator after its trial cycle (SI units).
+pub const MAX_OUTPUT_MAGNITUDE: f64 = 1e9;
 
 /// An FMU state (`fmi2FMUstate` points to one).
 #[derive(Clone, Debug)]

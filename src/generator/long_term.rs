@@ -112,6 +112,39 @@ impl LongTerm {
             && self.dt > 0.0
     }
 
+    /// Where the cached sweep coefficients disagree with the nodes they are derived from (a
+    /// decoded FMU state is checked with it; allocates nothing, runs outside cycles): each
+    /// ring slot equal to its mirror, E = e^{ωΔT}, g = u(E − 1), and the mixing q with the
+    /// node before (not checked at node −F, whose predecessor has left the window).
+    pub fn cache_mismatch(&self) -> Option<String> {
+        let n = self.n;
+        for r in 0..n {
+            if self.nodes[r] != self.nodes[r + n] || self.coefs[r] != self.coefs[r + n] {
+                return Some(format!("ring slot {r} differs from its mirror"));
+            }
+        }
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + a.abs().max(b.abs()));
+        let f = self.f as isize;
+        for i in -f..=f {
+            let d = self.node(i);
+            let c = self.coefs[self.pos(i)];
+            for a in 0..2 {
+                let e = (d.omega[a] * self.dt).exp();
+                let mut ok = close(c.e[a], e) && close(c.g[a], d.u[a] * (e - 1.0));
+                if i > -f {
+                    let q = 0.5 * (1.0 - self.node(i - 1).omega[a] / d.omega[a]);
+                    ok &= close(c.q[a], q);
+                }
+                if !ok {
+                    return Some(format!(
+                        "the sweep coefficients of window node {i} (axis {a}) are not those of its dynamics"
+                    ));
+                }
+            }
+        }
+        None
+    }
+
     /// Ring position of window node `i` ∈ −F..=F.
     #[inline]
     fn pos(&self, i: isize) -> usize {

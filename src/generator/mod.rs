@@ -51,9 +51,9 @@ pub use error::{echo, echo_quoted, GeneratorError, StepError, MAX_ECHO};
 pub use height_offset::HEIGHT_BLEND_TIME;
 pub use input::{Modification, StepInput, MAX_HEIGHT_OFFSET, MAX_LANDING_OFFSET, MAX_LANDING_RISE};
 pub use limb_refs::MIN_TRANSFER_TIME;
-pub use output::{LimbOutput, Notices, Output};
+pub use output::{LimbOutput, Notices, Output, MAX_COM_DISTANCE, MAX_PENDULUM_HEIGHT};
 pub use schedule::PARK_HEIGHT;
-pub use state::first_non_finite;
+pub use state::{first_non_finite, first_real_beyond};
 
 use contact_timing::ContactTiming;
 use distribution::{DistributionSettings, Distributor};

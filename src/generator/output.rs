@@ -149,6 +149,49 @@ pub(super) struct OutputParts<'a> {
     pub notices: Notices,
 }
 
+/// Largest horizontal distance of the CoM from the centre of the contacts in force \[m\]
+/// ([`Output::outside_envelope`]): the longest step the plan ranges allow (1.5 m between
+/// supports) plus the largest landing offset (0.5 m).
+pub const MAX_COM_DISTANCE: f64 = 2.0;
+/// Largest virtual pendulum height z_G − Σ α p_z (eq. 18) of the envelope \[m\].
+pub const MAX_PENDULUM_HEIGHT: f64 = 5.0;
+
+impl Output {
+    /// Why this output is outside the physical envelope every accepted plan, parameter set
+    /// and input keeps (property-tested in `tests/ranges.rs`), or `None`: the CoM within
+    /// [`MAX_COM_DISTANCE`] horizontally of the centre of the contacts in force, and its
+    /// virtual pendulum (eq. 18, per axis) between `min_pendulum_height` and
+    /// [`MAX_PENDULUM_HEIGHT`]. A restored FMU state must be inside it.
+    pub fn outside_envelope(&self, min_pendulum_height: f64) -> Option<String> {
+        let on = (0..LIMB_COUNT).filter(|&i| self.limbs[i].in_contact);
+        let n = on.clone().count();
+        if n == 0 {
+            return Some("no contact is in force".to_string());
+        }
+        let centre = on.fold(Vector3::zeros(), |s, i| s + self.limbs[i].position) / n as f64;
+        let d = (self.com.xy() - centre.xy()).norm();
+        if !(d <= MAX_COM_DISTANCE) {
+            return Some(format!(
+                "the CoM {:?} is {d:?} m from the centre {:?} of the contacts in force (at most {MAX_COM_DISTANCE:?} m)",
+                self.com.as_slice(),
+                centre.as_slice()
+            ));
+        }
+        for a in 0..2 {
+            let h = self.com.z
+                - (0..LIMB_COUNT)
+                    .map(|i| self.limbs[i].ratio[a] * self.limbs[i].position.z)
+                    .sum::<f64>();
+            if !(h >= min_pendulum_height - 1e-9 && h <= MAX_PENDULUM_HEIGHT) {
+                return Some(format!(
+                    "the virtual pendulum height (eq. 18, axis {a}) {h:?} m is outside [{min_pendulum_height:?}, {MAX_PENDULUM_HEIGHT:?}] m"
+                ));
+            }
+        }
+        None
+    }
+}
+
 impl OutputParts<'_> {
     /// The output of this instant.
     pub fn output(&self) -> Output {

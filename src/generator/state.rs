@@ -154,17 +154,23 @@ impl<'de> Deserialize<'de> for Generator {
 /// (`output.com_vel[1]`): how a decoded FMU state with a NaN or an infinity is refused
 /// naming the field.
 pub fn first_non_finite<T: Serialize>(value: &T) -> Option<String> {
+    first_real_beyond(value, f64::MAX)
+}
+
+/// The first real in a serializable value that is not finite or whose magnitude exceeds
+/// `bound`, as the path of field names to it (see [`first_non_finite`]).
+pub fn first_real_beyond<T: Serialize>(value: &T, bound: f64) -> Option<String> {
     use serde_value::Value;
-    fn walk(v: &Value, path: &mut String) -> bool {
+    fn walk(v: &Value, path: &mut String, bound: f64) -> bool {
         let n = path.len();
         let found = match v {
-            Value::F64(x) => !x.is_finite(),
-            Value::F32(x) => !x.is_finite(),
-            Value::Option(Some(b)) | Value::Newtype(b) => walk(b, path),
+            Value::F64(x) => !(x.abs() <= bound),
+            Value::F32(x) => !(f64::from(*x).abs() <= bound),
+            Value::Option(Some(b)) | Value::Newtype(b) => walk(b, path, bound),
             Value::Seq(items) => items.iter().enumerate().any(|(i, item)| {
                 path.truncate(n);
                 path.push_str(&format!("[{i}]"));
-                walk(item, path)
+                walk(item, path, bound)
             }),
             Value::Map(m) => m.iter().any(|(k, item)| {
                 path.truncate(n);
@@ -177,7 +183,7 @@ pub fn first_non_finite<T: Serialize>(value: &T) -> Option<String> {
                     }
                     other => path.push_str(&format!("[{other:?}]")),
                 }
-                walk(item, path)
+                walk(item, path, bound)
             }),
             _ => false,
         };
@@ -188,7 +194,7 @@ pub fn first_non_finite<T: Serialize>(value: &T) -> Option<String> {
     }
     let v = serde_value::to_value(value).ok()?;
     let mut path = String::new();
-    walk(&v, &mut path).then_some(path)
+    walk(&v, &mut path, bound).then_some(path)
 }
 
 impl Generator {
@@ -238,6 +244,23 @@ impl Generator {
             return Err(format!(
                 "the long-term window is not sized for preview_steps = {f}"
             ));
+        }
+        // The window caches derived data (window.rs: cache = re-sampled plan).
+        if let Some(why) = self.window.long.cache_mismatch() {
+            return Err(format!("its long-term window is inconsistent: {why}"));
+        }
+        let fresh = self.resampled_window();
+        for (i, d) in fresh.iter().enumerate() {
+            let w = self.window_node(i as isize);
+            for a in 0..2 {
+                let close = |x: f64, y: f64| (x - y).abs() <= 1e-9 * (1.0 + x.abs().max(y.abs()));
+                if !(close(w.u[a], d.u[a]) && close(w.omega[a], d.omega[a])) {
+                    return Err(format!(
+                        "window node {i} (axis {a}) holds (u, ω) = ({:?}, {:?}), the plan in force gives ({:?}, {:?})",
+                        w.u[a], w.omega[a], d.u[a], d.omega[a]
+                    ));
+                }
+            }
         }
         // The last modification applied is the difference base of the next one: it must be a
         // value the input check accepts and the clamp leaves as it is.

@@ -257,23 +257,78 @@ pub fn core_feedback(o: &Output, input: &mut multicontact_com::generator::StepIn
     }
 }
 
-/// A serialized FMU state the fuzzer wrote (`tests/regressions/<file>`: its flags byte, then
-/// the state), with its GUID replaced by `guid` and the frame (payload length, CRC-32)
-/// recomputed, as a master writing a state would. A change of the state format fails at the
-/// FMU's version check, loudly.
-pub fn fuzzed_state(file: &str, guid: &str) -> Vec<u8> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/regressions")
-        .join(file);
-    let input = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut b = input[1..].to_vec();
-    assert_eq!(&b[8..16], b"MCCoMFMU", "layout: frame, then the magic");
-    let n = usize::from(b[17]);
-    assert_eq!(n, guid.len(), "layout: a GUID of the same length");
-    b[18..18 + n].copy_from_slice(guid.as_bytes());
-    let len = (b.len() - 8) as u32;
-    b[4..8].copy_from_slice(&len.to_le_bytes());
-    let crc = crc32fast::hash(&b[4..]);
-    b[..4].copy_from_slice(&crc.to_le_bytes());
-    b
+/// The serialized current state of `s` with the reals at `edits` (paths of field names into
+/// the decoded model, as `first_non_finite` names them: `generator.short[1].state[0]`)
+/// replaced: a forged state with a valid frame, as a master or a tool could write it. Done
+/// on the decoded model, so it follows the state format.
+pub fn forged_state(s: &Slave, edits: &[(&str, f64)]) -> Vec<u8> {
+    use multicontact_com::fmi::{model::Model, snapshot};
+    use serde::Deserialize;
+    use serde_value::Value;
+    fn at<'v>(v: &'v mut Value, path: &str) -> Option<&'v mut Value> {
+        match v {
+            Value::Option(Some(b)) | Value::Newtype(b) => return at(b, path),
+            _ if path.is_empty() => return Some(v),
+            _ => {}
+        }
+        let path = path.strip_prefix('.').unwrap_or(path);
+        match v {
+            Value::Seq(items) => {
+                let r = path.strip_prefix('[')?;
+                let e = r.find(']')?;
+                at(items.get_mut(r[..e].parse::<usize>().ok()?)?, &r[e + 1..])
+            }
+            Value::Map(m) => {
+                let e = path.find(['.', '[']).unwrap_or(path.len());
+                at(m.get_mut(&Value::String(path[..e].to_string()))?, &path[e..])
+            }
+            _ => None,
+        }
+    }
+    let guid = s.fmu.md.guid.clone();
+    let mut st = std::ptr::null_mut();
+    assert_eq!(s.get_state(&mut st), OK);
+    let bytes = s.serialize(st);
+    assert_eq!(s.free_state(&mut st), OK);
+    let model: Model = snapshot::decode(&guid, &bytes).expect("the FMU's own state decodes");
+    let mut v = serde_value::to_value(&model).expect("to a value");
+    for (path, x) in edits {
+        match at(&mut v, path) {
+            Some(r @ Value::F64(_)) => *r = Value::F64(*x),
+            other => panic!("{path} is not a real of the state: {other:?}"),
+        }
+    }
+    let model = Model::deserialize(v).expect("the edited model");
+    let mut out = vec![0; snapshot::encoded_len(&guid, &model).expect("size")];
+    snapshot::encode(&guid, &model, &mut out).expect("encode");
+    out
+}
+
+/// A slave 10 cycles into the default walk with an ideal plant.
+pub fn walked_10(name: &str) -> Slave {
+    let mut s = Slave::new(Fmu::get(), name, false);
+    s.init(0.0);
+    for _ in 0..10 {
+        s.feed_back_wrench();
+        assert_eq!(s.step(0.005), OK);
+    }
+    s
+}
+
+/// Deserialize `bytes` (a forged state of `s`): it must be refused with a logged error
+/// containing every one of `expect`, leave the outputs bit-identical and the instance
+/// stepping on. Returns the message.
+pub fn assert_state_refused(s: &mut Slave, bytes: &[u8], expect: &[&str]) -> String {
+    let before = s.snapshot();
+    let (status, st) = s.deserialize(bytes);
+    assert_eq!(status, ERROR, "the forged state was accepted");
+    assert!(st.is_null());
+    let msg = s.take_error().expect("the refusal is logged");
+    for e in expect {
+        assert!(msg.contains(e), "the message does not say {e:?}: {msg}");
+    }
+    assert_eq!(s.snapshot(), before, "a refused state changed the outputs");
+    s.feed_back_wrench();
+    assert_eq!(s.step(0.005), OK, "{:?}", s.logs());
+    msg
 }

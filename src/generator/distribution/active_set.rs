@@ -586,6 +586,21 @@ mod tests {
     }
 
     #[test]
+    fn objective_saturates() {
+        // A desired wrench of 1e200 (a forged FMU state once made one): ‖C λ − d‖² overflows
+        // to +inf unless saturated, and a state holding +inf can no longer be loaded.
+        let mut p = problem();
+        for v in p.d[..p.m].iter_mut() {
+            *v = 1e200;
+        }
+        let mut s = ActiveSet::new();
+        match s.solve(&p, &[], 200) {
+            Ok(r) => assert_eq!(r.objective, f64::MAX),
+            Err(e) => panic!("{e:?}"),
+        }
+    }
+
+    #[test]
     fn solution_satisfies_the_kkt_conditions_warm_and_cold() {
         let p = problem();
         let mut s = ActiveSet::new();

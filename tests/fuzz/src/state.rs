@@ -164,7 +164,8 @@ impl Fixture {
                         f::fmi2DeSerializeFMUstate(c, again.as_ptr().cast(), again.len(), &mut st2)
                     };
                     check_status("fmi2DeSerializeFMUstate", back);
-                    let log = s.drain();
+                    let log: Vec<String> =
+                        s.drain().iter().map(|e| String::from_utf8_lossy(&e.message).into_owned()).collect();
                     assert_eq!(back, fmi2Status_fmi2OK, "re-serialized state refused: {log:?}");
                     assert_eq!(unsafe { f::fmi2FreeFMUstate(c, &mut st2) }, fmi2Status_fmi2OK);
                 }
