@@ -70,6 +70,8 @@ fn every_plan_validation_message_prints_reals_short() {
             "area",
             base(&one("vertices = [[0.0, 0.0], [1e-300, 0.0], [0.0, 1e-300]]"), ""),
         ),
+        // Found again once the fmu_state corpus held states with contact yaws.
+        ("yaw", base(&one("yaw = 1.0000000000000001e130"), "")),
     ];
     for (what, text) in cases {
         let msg = Plan::from_toml_str(&text).unwrap_err().to_string();

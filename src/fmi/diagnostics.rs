@@ -84,7 +84,7 @@ impl Warnings {
         if clamped && !self.command_clamping {
             logger.warning_with(|| {
                 format!(
-                    "t = {} s: the velocity command (`command.velocity.*`, `command.yawRate`) is outside the step \
+                    "t = {:?} s: the velocity command (`command.velocity.*`, `command.yawRate`) is outside the step \
                      limits (`step.maxForward`, `step.maxBackward`, `step.maxSideways`, `step.maxTurn` over the step \
                      duration) and is clamped to them",
                     o.time
@@ -95,7 +95,7 @@ impl Warnings {
         if let Some((mode, at)) = o.notices.command_switch {
             logger.event(|| {
                 format!(
-                    "t = {} s: `command.mode` = {} takes effect at the step boundary t = {at} s",
+                    "t = {:?} s: `command.mode` = {} takes effect at the step boundary t = {at:?} s",
                     o.time,
                     mode.code()
                 )

@@ -581,8 +581,10 @@ pub fn horizon_phases(params: &Params) -> usize {
     let t_min = (short(p.single_support) + short(p.double_support))
         .min(short(p.trot_two_limb) + short(p.trot_four_limb));
     let t_max = p.step_duration(Gait::Biped).max(p.step_duration(Gait::Trot));
+    // `as` saturates (NaN → 0); saturating sums: a decoded FMU state's parameters are
+    // sized here before they are validated.
     let steps = ((params.preview_time() + 3.0 * t_max + 2.0) / t_min).ceil() as usize;
-    2 * steps + 2 * MAX_STOP_STEPS + 8
+    steps.saturating_mul(2).saturating_add(2 * MAX_STOP_STEPS + 8)
 }
 
 /// What the footstep stage did this cycle.
@@ -988,4 +990,27 @@ pub(super) fn make_room(
     timing.reindex(k);
     limbs.reindex(k);
     window.reindex(k);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Step durations of 1e-300 s (a forged FMU state's parameters, sized before they are
+    /// validated) saturate the count; `2 * steps` overflowed (a panic with overflow checks,
+    /// a wrap to a small count without them).
+    #[test]
+    fn horizon_phases_saturates() {
+        let mut p = Params::default();
+        for d in [
+            &mut p.footsteps.single_support,
+            &mut p.footsteps.double_support,
+            &mut p.footsteps.trot_two_limb,
+            &mut p.footsteps.trot_four_limb,
+        ] {
+            *d = 1e-300;
+        }
+        assert_eq!(horizon_phases(&p), usize::MAX);
+        assert!(horizon_phases(&Params::default()) < 1000);
+    }
 }

@@ -153,9 +153,14 @@ impl<'de> Deserialize<'de> for Generator {
             capacity: 0,
         };
         // The generated phases' storage, as the serialized generator had it (never more than
-        // a generator of these parameters can reserve for the longest plan).
-        let most =
-            super::plan::MAX_PHASES.max(schedule.len()) + 2 * super::footsteps::horizon_phases(&w.params);
+        // a generator of these parameters can reserve for the longest plan). Parameters not
+        // validated yet (`check_restored` refuses them) reserve nothing: a forged preview
+        // time must not size an allocation.
+        let most = if w.params.validate().is_ok() {
+            super::plan::MAX_PHASES.max(schedule.len()) + 2 * super::footsteps::horizon_phases(&w.params)
+        } else {
+            schedule.len()
+        };
         schedule.reserve(w.capacity.min(most));
         Ok(Generator {
             params: w.params,

@@ -78,7 +78,9 @@ def test_interface_is_a_superset_of_the_kinematic_plants(plant_fmu):
 
     fmu = Fmu(plant_fmu)
     try:
-        for c in connections.table():
+        # the core table: the feet's orientation rows are for the kinematic plant only (the
+        # MuJoCo feet do not yaw; mj_cosim/connections.py)
+        for c in connections.core_table():
             name = c.target_var if c.target == "plant" else c.source_var
             causality = "input" if c.target == "plant" else "output"
             assert fmu.vars[name].causality == causality, name

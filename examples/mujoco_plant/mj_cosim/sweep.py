@@ -232,8 +232,13 @@ def run(tasks, out, generator_path, plant_path, scheduler=None, workers=2, retry
         return rows, stats
     t0 = time.perf_counter()
     cluster = None
-    # a task whose worker dies is not retried on another worker: it is a failure row
-    with dask_config.set({"distributed.scheduler.allowed-failures": 0}):
+    # A task whose worker dies is not retried on another worker: it is a failure row. With
+    # allowed-failures 0, every task queued on the dying worker would be marked failed too;
+    # worker-saturation 1.0 keeps exactly one task per worker thread (the running one), so a
+    # crash costs only its own row (the default 1.1 queued a second one: a flaky extra
+    # failure in tests/mujoco/test_exp3_sweep.py).
+    with dask_config.set({"distributed.scheduler.allowed-failures": 0,
+                          "distributed.scheduler.worker-saturation": 1.0}):
         if scheduler:
             client = Client(scheduler, timeout=30)
             client.wait_for_workers(1, timeout=120)
