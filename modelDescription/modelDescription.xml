@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{535dc2f6-6766-40de-f0ce-b2d352486120}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MultiContactCoM" guid="{8b541da0-7fb5-ff90-4cd0-a36fa912fd2b}" description="Online multi-contact 3D CoM trajectory generator (Morisawa et al.): CoM, ZMP and limb wrench references from a contact plan and measured contact wrenches." version="0.1.0" generationTool="fmu-build (multicontact-com 0.1.0)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MultiContactCoM" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -61,16 +61,16 @@
       <Real unit="s" start="1.6"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="shortTermPoles[1]" valueReference="5" description="Closed-loop eigenvalue 1 of the short-term tracking (eq. 26), in [0, 1); the two larger ones at least exp(-dt/0.05 s), a tracking time constant of at least 50 ms (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <Real min="0.0" start="0.015"/>
+    <ScalarVariable name="shortTermPoles[1]" valueReference="5" description="Closed-loop eigenvalue 1 of the short-term tracking (eq. 26), in [0, 1); the two larger ones in [exp(-dt/0.05 s), exp(-dt/2 s)], a tracking time constant of 50 ms to 2 s (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.015"/>
     </ScalarVariable>
     <!-- index 6 -->
-    <ScalarVariable name="shortTermPoles[2]" valueReference="6" description="Closed-loop eigenvalue 2 of the short-term tracking (eq. 26), in [0, 1); the two larger ones at least exp(-dt/0.05 s), a tracking time constant of at least 50 ms (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <Real min="0.0" start="0.985"/>
+    <ScalarVariable name="shortTermPoles[2]" valueReference="6" description="Closed-loop eigenvalue 2 of the short-term tracking (eq. 26), in [0, 1); the two larger ones in [exp(-dt/0.05 s), exp(-dt/2 s)], a tracking time constant of 50 ms to 2 s (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.985"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="shortTermPoles[3]" valueReference="7" description="Closed-loop eigenvalue 3 of the short-term tracking (eq. 26), in [0, 1); the two larger ones at least exp(-dt/0.05 s), a tracking time constant of at least 50 ms (tunable)." causality="parameter" variability="tunable" initial="exact">
-      <Real min="0.0" start="0.985"/>
+    <ScalarVariable name="shortTermPoles[3]" valueReference="7" description="Closed-loop eigenvalue 3 of the short-term tracking (eq. 26), in [0, 1); the two larger ones in [exp(-dt/0.05 s), exp(-dt/2 s)], a tracking time constant of 50 ms to 2 s (tunable)." causality="parameter" variability="tunable" initial="exact">
+      <Real start="0.985"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="sigma.x" valueReference="8" description="Constant moment term sigma_x of eq. 14-16 (sigma = -dL/dt + internal-force and contact moments, eq. 15), |sigma| &lt;= 0.5 m * mass * gravity; it shifts the representative point u of eq. 17; the limb wrenches keep dL/dt = 0 (tunable)." causality="parameter" variability="tunable" initial="exact">

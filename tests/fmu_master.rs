@@ -36,53 +36,7 @@ fn every_fmi2_function_is_exported() {
     let fmu = Fmu::get();
     let so = fmu.dir.join("binaries/linux64/MultiContactCoM.so");
     let lib = unsafe { libloading::Library::new(&so) }.unwrap();
-    let names = [
-        "fmi2GetTypesPlatform",
-        "fmi2GetVersion",
-        "fmi2SetDebugLogging",
-        "fmi2Instantiate",
-        "fmi2FreeInstance",
-        "fmi2SetupExperiment",
-        "fmi2EnterInitializationMode",
-        "fmi2ExitInitializationMode",
-        "fmi2Terminate",
-        "fmi2Reset",
-        "fmi2GetReal",
-        "fmi2GetInteger",
-        "fmi2GetBoolean",
-        "fmi2GetString",
-        "fmi2SetReal",
-        "fmi2SetInteger",
-        "fmi2SetBoolean",
-        "fmi2SetString",
-        "fmi2GetFMUstate",
-        "fmi2SetFMUstate",
-        "fmi2FreeFMUstate",
-        "fmi2SerializedFMUstateSize",
-        "fmi2SerializeFMUstate",
-        "fmi2DeSerializeFMUstate",
-        "fmi2GetDirectionalDerivative",
-        "fmi2EnterEventMode",
-        "fmi2NewDiscreteStates",
-        "fmi2EnterContinuousTimeMode",
-        "fmi2CompletedIntegratorStep",
-        "fmi2SetTime",
-        "fmi2SetContinuousStates",
-        "fmi2GetDerivatives",
-        "fmi2GetEventIndicators",
-        "fmi2GetContinuousStates",
-        "fmi2GetNominalsOfContinuousStates",
-        "fmi2SetRealInputDerivatives",
-        "fmi2GetRealOutputDerivatives",
-        "fmi2DoStep",
-        "fmi2CancelStep",
-        "fmi2GetStatus",
-        "fmi2GetRealStatus",
-        "fmi2GetIntegerStatus",
-        "fmi2GetBooleanStatus",
-        "fmi2GetStringStatus",
-    ];
-    assert_eq!(names.len(), 44);
+    let names = fmu_host::FMI2_FUNCTIONS;
     for n in names {
         let sym = unsafe { lib.get::<*const std::ffi::c_void>(n.as_bytes()) };
         assert!(sym.is_ok(), "{n} is not exported");

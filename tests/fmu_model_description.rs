@@ -298,14 +298,12 @@ fn min_max_attributes_are_the_cores_ranges() {
         let (min, max) = range_attributes(v);
         let accepts = |x: f64| {
             let mut p = ParamValues::initial();
-            if v.name.starts_with("shortTermPoles") {
-                // The two larger poles have a rule of their own: keep the others slow.
-                p.short_term_poles = [0.99; 3];
-            }
             if v.name == "dt" {
-                // F and the poles' time-constant rule follow dt: keep them valid for any dt.
+                // F and the poles' time-constant rule follow dt: keep them valid for any dt
+                // (a tracking time constant of 0.3 s).
                 p.preview_time = 320.0 * x;
-                p.short_term_poles = [0.0, 1.0 - 1e-12, 1.0 - 1e-12];
+                let slow = (-x / 0.3).exp();
+                p.short_term_poles = [0.0, slow, slow];
             }
             match v.binding {
                 Binding::RealParam(slot) => *slot(&mut p, v.at) = x,
@@ -366,9 +364,6 @@ fn min_max_attributes_are_the_cores_ranges() {
         "mass",
         "gravity",
         "dt",
-        "shortTermPoles[1]",
-        "shortTermPoles[2]",
-        "shortTermPoles[3]",
         "minPendulumHeight",
         "contactDebounce",
         "timingMargin",

@@ -119,7 +119,7 @@ proptest! {
     #[test]
     fn preview_steps(v in 2usize..=2000) { check_params(with(|p| p.preview_steps = v))?; }
     #[test]
-    fn short_term_poles(fast in 0.0f64..1.0, tau in prop::array::uniform2(0.05f64..=20.0)) {
+    fn short_term_poles(fast in 0.0f64..1.0, tau in prop::array::uniform2(0.05f64..=2.0)) {
         let dt = Params::default().dt;
         check_params(with(|p| p.short_term_poles = [fast, (-dt / tau[0]).exp(), (-dt / tau[1]).exp()]))?;
     }

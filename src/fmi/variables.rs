@@ -443,9 +443,9 @@ const PARAMETERS: &[Row] = &[
         None,
         "short_term_poles[{i}]",
         |p, at| &mut p.short_term_poles[at.i],
-        "Closed-loop eigenvalue {n} of the short-term tracking (eq. 26), in [0, 1); the two larger ones at least exp(-dt/0.05 s), a tracking time constant of at least 50 ms (tunable).",
+        "Closed-loop eigenvalue {n} of the short-term tracking (eq. 26), in [0, 1); the two larger ones in [exp(-dt/0.05 s), exp(-dt/2 s)], a tracking time constant of 50 ms to 2 s (tunable).",
     )
-    .range(params::POLE_RANGE)
+    // No min/max attributes: the range of the two larger poles depends on `dt`.
     .times(3),
     param(
         "sigma.{axis}",

@@ -55,7 +55,8 @@ pub struct Params {
     /// Preview steps F (window P = −F … F, preview time T_p = F·ΔT). Default 320 (1.6 s). Fixed.
     pub preview_steps: usize,
     /// Closed-loop eigenvalues of the short-term tracking (eq. 26), each in [0, 1), the two
-    /// larger ones at least exp(−ΔT / 0.05 s) (a tracking time constant of at least 50 ms).
+    /// larger ones in [exp(−ΔT / 0.05 s), exp(−ΔT / 2 s)] (a tracking time constant of 50 ms to
+    /// 2 s).
     /// Default (0.015, 0.985, 0.985). Tunable.
     pub short_term_poles: [f64; 3],
     /// The moment term σ = (σ_x, σ_y) of eq. 14-16 \[N·m\], constant: σ = −L̇ + the moments of
@@ -400,6 +401,10 @@ pub const FRICTION_RANGE: Range = Range::closed(0.05, 2.0);
 
 /// Shortest time constant −ΔT/ln λ of the two slower short-term poles (eq. 26) \[s\].
 pub const MIN_TRACKING_TIME_CONSTANT: f64 = 0.05;
+/// Longest time constant −ΔT/ln λ of the two slower short-term poles (eq. 26) \[s\]: a slower
+/// tracking lets the CoM fall metres behind or ahead of the plan (a property test found the
+/// CoM 2.0 m from its support with time constants of 14-16 s and every landing missed).
+pub const MAX_TRACKING_TIME_CONSTANT: f64 = 2.0;
 
 /// Largest shift of the representative point by σ (eq. 16-17) \[m\]: |σ| ≤ this × m·g.
 pub const MAX_SIGMA_SHIFT: f64 = 0.5;
@@ -477,7 +482,7 @@ impl Params {
 
     /// Check every parameter (at initialization). The ranges (README, parameter table):
     /// mass [1, 1000] kg, gravity [1, 30] m/s², ΔT (0, 0.1] s, F 2..=100000, poles in [0, 1)
-    /// with the two larger ones at least exp(−ΔT / 0.05 s),
+    /// with the two larger ones in [exp(−ΔT / 0.05 s), exp(−ΔT / 2 s)],
     /// |σ| ≤ 0.5 m·m·g, min pendulum height [0.01, 1] m, contact threshold (0, m·g] N,
     /// debounce 0..=1000 cycles, timing margin [0, 2] s, landing speed [0.01, 2] m/s,
     /// friction [0.05, 2].
@@ -522,8 +527,9 @@ impl Params {
         sorted.sort_by(f64::total_cmp);
         let slowest = [sorted[1], sorted[2]];
         let fastest_allowed = (-self.dt / MIN_TRACKING_TIME_CONSTANT).exp();
+        let slowest_allowed = (-self.dt / MAX_TRACKING_TIME_CONSTANT).exp();
         for (k, &p) in slowest.iter().enumerate() {
-            if p < fastest_allowed {
+            if p < fastest_allowed || p > slowest_allowed {
                 let i = self
                     .short_term_poles
                     .iter()
@@ -532,7 +538,7 @@ impl Params {
                 return Err(ParamError::OutOfRange {
                     field: ["short_term_poles[0]", "short_term_poles[1]", "short_term_poles[2]"][i],
                     value: p,
-                    message: "the two larger poles must be at least exp(−dt / 0.05 s): a tracking time constant −dt/ln λ of at least 50 ms (the paper's 0.985 at 5 ms is 0.33 s)",
+                    message: "the two larger poles must be in [exp(−dt / 0.05 s), exp(−dt / 2 s)]: a tracking time constant −dt/ln λ of 50 ms to 2 s (the paper's 0.985 at 5 ms is 0.33 s; faster turns a long-term change into a ZMP jump, slower lets the CoM leave the plan by metres)",
                 });
             }
         }

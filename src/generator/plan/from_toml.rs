@@ -392,7 +392,7 @@ fn convert(index: &LineIndex, raw: RawPlan) -> Result<(Plan, Lines), PlanError> 
             if !yaw.is_finite() || yaw.abs() > MAX_CONTACT_YAW {
                 return Err(field(ContactField::Yaw).error(
                     cl.yaw,
-                    format!("yaw must be finite with |yaw| <= {MAX_CONTACT_YAW:?} rad, got {yaw:?}"),
+                    format!("yaw must be finite with |yaw| <= {MAX_CONTACT_YAW} rad, got {yaw:?}"),
                 ));
             }
             let p = rc.position.get_ref();

@@ -317,7 +317,7 @@ fn validate_contact(j: usize, limb: Limb, c: &Contact, fail: &Fail<'_>) -> Resul
     if !yaw.is_finite() || yaw.abs() > MAX_CONTACT_YAW {
         return fail(
             f(ContactField::Yaw),
-            format!("yaw must be finite with |yaw| <= {MAX_CONTACT_YAW:?} rad, got {yaw:?}"),
+            format!("yaw must be finite with |yaw| <= {MAX_CONTACT_YAW} rad, got {yaw:?}"),
         );
     }
     if rotation_from_normal_yaw(&n, yaw).is_none_or(|want| (r - want).amax() > 1e-9) {
