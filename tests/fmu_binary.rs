@@ -37,22 +37,6 @@ fn fmu_binary() -> PathBuf {
         .join("binaries/linux64/MultiContactCoM.so")
 }
 
-/// The cdylib cargo built with the host toolchain for this test run
-/// (`<target>/<profile>/deps/libmulticontact_com.so`, beside this test's executable). Cargo
-/// copies it up to `<target>/<profile>/` only for `cargo build`, not when the library is
-/// built as the tests' dependency (a clean clone running only `cargo test` has no copy).
-fn native_cdylib() -> PathBuf {
-    let exe = std::env::current_exe().expect("test executable path");
-    let deps = exe.parent().expect("test executable in <target>/<profile>/deps");
-    let so = deps.join("libmulticontact_com.so");
-    assert!(
-        so.is_file(),
-        "{} not found: cargo builds the cdylib with the tests",
-        so.display()
-    );
-    so
-}
-
 fn diff(what: &str, got: &BTreeSet<String>, want: &BTreeSet<String>) -> String {
     let extra: Vec<_> = got.difference(want).collect();
     let missing: Vec<_> = want.difference(got).collect();
@@ -122,7 +106,7 @@ fn fmu_binary_exports_exactly_the_fmi2_functions() {
 /// has the same surface.
 #[test]
 fn native_cdylib_exports_exactly_the_fmi2_functions() {
-    let exported = elf_info::read(&native_cdylib()).exported;
+    let exported = elf_info::read(&fmu_support::native_cdylib()).exported;
     assert_eq!(
         exported,
         standard(),

@@ -287,8 +287,7 @@ fn host_linked_cdylib_fails_in_the_old_root_when_it_needs_a_newer_glibc() {
     let root = old_root();
     let scratch = Scratch::new(root, "native");
     let loader = build_loader(&scratch);
-    let native = profile_dir().join("libmulticontact_com.so");
-    assert!(native.is_file(), "{} not built", native.display());
+    let native = fmu_support::native_cdylib();
     let needs_newer: Vec<String> = elf_info::read(&native)
         .glibc_versions()
         .into_iter()

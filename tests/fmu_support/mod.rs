@@ -332,3 +332,20 @@ pub fn assert_state_refused(s: &mut Slave, bytes: &[u8], expect: &[&str]) -> Str
     assert_eq!(s.step(0.005), OK, "{:?}", s.logs());
     msg
 }
+
+/// The cdylib cargo built with the host toolchain for this test run
+/// (`<target>/<profile>/deps/libmulticontact_com.so`, beside the test executable). Cargo
+/// copies it up to `<target>/<profile>/` only for `cargo build`, not when the library is
+/// built as the tests' dependency: a clean clone running only `cargo test` has no copy
+/// there (the CI failure of stop 14).
+pub fn native_cdylib() -> PathBuf {
+    let exe = std::env::current_exe().expect("test executable path");
+    let deps = exe.parent().expect("test executable in <target>/<profile>/deps");
+    let so = deps.join("libmulticontact_com.so");
+    assert!(
+        so.is_file(),
+        "{} not found: cargo builds the cdylib with the tests",
+        so.display()
+    );
+    so
+}
