@@ -65,9 +65,13 @@ impl Model {
     /// Check a model decoded from a serialized FMU state is one this FMU can be in (the
     /// frame's CRC only catches damage after framing): a call-sequence state the FMU enters
     /// by itself, a generator exactly where the state needs one and consistent
-    /// ([`Generator::check_restored`]), every real finite, the parameter buffer valid, and
-    /// the generator stepping one cycle to finite outputs without an error or a panic (on a
-    /// copy). The error names what is wrong.
+    /// ([`Generator::check_restored`]), every real finite, the parameter buffer valid, the
+    /// output inside the physical envelope ([`Output::outside_envelope`]), and one cycle
+    /// on a copy that steps without an error or a panic to a finite generator whose output
+    /// is inside the envelope and below [`MAX_OUTPUT_MAGNITUDE`]. The error names what is
+    /// wrong.
+    ///
+    /// [`Output::outside_envelope`]: crate::generator::Output::outside_envelope
     pub fn check_restored(&self) -> Result<(), String> {
         use State::*;
         if !matches!(
@@ -111,8 +115,8 @@ impl Model {
                 return Err(format!("its generator steps to a non-finite value `{field}`"));
             }
             // Forged magnitudes that are still finite grow to infinity within a few cycles; no
-            // output of an accepted plan and input comes near this (positions ≤ 1000 m, times
-            // ≤ 3.6e7 s, forces ≤ 3e4 N, velocities and accelerations far below).
+            // output of an accepted plan and input comes near 1e9 (positions ≤ 1000 m, times
+            // ≤ 3.6e7 s, forces of the order of m·g ≤ 3e4 N).
             if let Some(why) = trial.output().outside_envelope(min_h) {
                 return Err(format!(
                     "its generator steps to an output that is not physical: {why}"

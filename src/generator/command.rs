@@ -1,5 +1,5 @@
 //! Velocity commands (the per-cycle `command` input) and the commanded base path they
-//! integrate to: the walk the footstep generator ([`super::footsteps`]) places steps on.
+//! integrate to: the walk the footstep generator (`footsteps.rs`) places steps on.
 //!
 //! * **Mode**: 0 follow the plan (the default, today's behaviour), 1 walk by the velocity
 //!   command, 2 stop (finish the current step, close the feet, stand). Any other code is

@@ -3,7 +3,7 @@
 //! the hips) instead of parking above a contact that may be metres away.
 //!
 //! The **base frame** has its origin at the CoM and the base yaw ψ_b (the mean of the feet's
-//! yaws, [`super::limb_refs`]). The limb's path is planned *in* the base frame: a cubic
+//! yaws, `limb_refs.rs`). The limb's path is planned *in* the base frame: a cubic
 //! Hermite from its state relative to the base when it became idle (at lift-off, or when the
 //! plan changed) to the nominal pose at rest, with the swing's lift bump when it lifts off a
 //! contact, and its orientation from its relative orientation to upright with yaw ψ_b

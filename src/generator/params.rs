@@ -50,7 +50,7 @@ pub struct Params {
     pub mass: f64,
     /// Gravity g [m/s²]. Default 9.8 (the paper's value). Fixed.
     pub gravity: f64,
-    /// Control period ΔT [s]. Default 0.005. Fixed.
+    /// Control period ΔT \[s\]. Default 0.005. Fixed.
     pub dt: f64,
     /// Preview steps F (window P = −F … F, preview time T_p = F·ΔT). Default 320 (1.6 s). Fixed.
     pub preview_steps: usize,
@@ -64,14 +64,14 @@ pub struct Params {
     /// point u (eq. 17) by (−σ_y, σ_x)/(m(g + z̈)); the limb wrenches are those of eq. 3 with
     /// L̇ = 0, so σ is not distributed to them. Default 0. Tunable.
     pub sigma: [f64; 2],
-    /// Smallest virtual pendulum height z_G − Σ α p_z accepted [m]. Default 0.05. Fixed.
+    /// Smallest virtual pendulum height z_G − Σ α p_z accepted \[m\]. Default 0.05. Fixed.
     pub min_pendulum_height: f64,
-    /// Normal force above which a limb counts as in contact [N]. Default 5 % of m·g shared by
+    /// Normal force above which a limb counts as in contact \[N\]. Default 5 % of m·g shared by
     /// four limbs: 0.05·65·9.8/4 ≈ 7.96 N. Tunable.
     pub contact_threshold: f64,
     /// Consecutive cycles above the threshold before a contact is accepted. Default 2. Tunable.
     pub contact_debounce: u32,
-    /// Largest shortening or extension of any phase by the timing adjustment [s], on top of
+    /// Largest shortening or extension of any phase by the timing adjustment \[s\], on top of
     /// the phase's own min/max. Default 0.2 (§IV-B). Tunable.
     pub timing_margin: f64,
     /// Speed of the swing limb along the surface normal during the acceptable landing time
@@ -475,7 +475,7 @@ impl Params {
         Params::default().fixed().iter().any(|(f, _)| *f == base)
     }
 
-    /// Preview time T_p = F·ΔT [s].
+    /// Preview time T_p = F·ΔT \[s\].
     pub fn preview_time(&self) -> f64 {
         self.preview_steps as f64 * self.dt
     }
