@@ -19,6 +19,37 @@ use common::counting::{counted, Counting};
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// A Co-Simulation instance of the built-in FMU (no logger, no resources), set up at t = 0
+/// and in initialization mode. The callbacks are leaked: the FMU keeps a pointer to them
+/// for the instance's life.
+fn instance_in_init(name: &str) -> fmi2Component {
+    let callbacks: &'static fmi2CallbackFunctions = Box::leak(Box::new(fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    }));
+    let name = CString::new(name).unwrap();
+    let guid = CString::new(guid_of_built_in()).unwrap();
+    // SAFETY: valid C strings and callbacks that outlive the instance.
+    unsafe {
+        let c = fmi2Instantiate(
+            name.as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            callbacks,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
+        c
+    }
+}
+
 /// Allocations of `steps` communication steps through the C API, of the same control cycles
 /// through the core's `Generator::step` with the same (zero) inputs, and how many of those
 /// core cycles ran the QP.
@@ -32,30 +63,10 @@ fn allocations(steps: usize, sensing: bool) -> (usize, usize, usize) {
             .collect()
     };
     let (inputs, outputs) = (vrs(Causality::Input), vrs(Causality::Output));
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    let name = CString::new("alloc").unwrap();
-    let guid = CString::new(guid_of_built_in()).unwrap();
     let dt = 0.005;
     let h_of = |k: usize| if k.is_multiple_of(10) { 4 } else { 1 };
     let fmu_allocs = unsafe {
-        let c = fmi2Instantiate(
-            name.as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
+        let c = instance_in_init("alloc");
         let vr = t
             .variables()
             .iter()
@@ -141,15 +152,6 @@ fn command_walk_through_the_c_api_does_not_allocate() {
         .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
         .map(|v| v.vr)
         .collect();
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    let name = CString::new("alloc-command").unwrap();
-    let guid = CString::new(guid_of_built_in()).unwrap();
     let (mode_vr, vel_vr) = (
         vr("command.mode"),
         [
@@ -168,18 +170,7 @@ fn command_walk_through_the_c_api_does_not_allocate() {
         }
     };
     unsafe {
-        let c = fmi2Instantiate(
-            name.as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status_fmi2OK);
+        let c = instance_in_init("alloc-command");
         let sensing = t.by_name("contactSensing").unwrap().vr;
         assert_eq!(fmi2SetBoolean(c, &sensing, 1, &0), fmi2Status_fmi2OK);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2Status_fmi2OK);

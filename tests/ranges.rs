@@ -216,3 +216,89 @@ proptest! {
             .map_err(TestCaseError::fail)?;
     }
 }
+
+// ---- steering (issue 12): the command inputs and the footstep parameters ---------------
+
+/// A walk by velocity command (0.2 m/s turning at 0.2 rad/s) for 15 s, then stop for 5 s,
+/// with the planned contacts' weight fed back: every accepted footstep parameter set stays
+/// physical.
+fn check_command_params(p: Params) -> Result<(), TestCaseError> {
+    use multicontact_com::generator::{Command, CommandMode};
+    let Ok(mut g) = Generator::new(p, Plan::default_plan()) else {
+        return Ok(());
+    };
+    run(&mut g, 4000, |k, g| {
+        let mut i = StepInput {
+            contact_sensing: true,
+            ..StepInput::default()
+        };
+        for (w, l) in i.wrench.iter_mut().zip(g.output().limbs.iter()) {
+            w.force.z = if l.in_contact { 200.0 } else { 0.0 };
+        }
+        i.command = Command {
+            mode: if k < 3000 {
+                CommandMode::Walk
+            } else {
+                CommandMode::Stop
+            },
+            velocity: [0.2, 0.0],
+            yaw_rate: 0.2,
+        };
+        i
+    })
+    .map_err(TestCaseError::fail)?;
+    // Every cycle was accepted (the time advances only on an accepted cycle).
+    prop_assert!(g.time() > 19.99, "only {} s of 20 s ran", g.time());
+    Ok(())
+}
+
+fn with_steps(set: impl Fn(&mut multicontact_com::generator::params::FootstepParams)) -> Params {
+    with(|p| set(&mut p.footsteps))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, .. ProptestConfig::default() })]
+
+    /// Any finite command (clamped to the step limits, never refused) from any cycle on.
+    #[test]
+    fn command_velocities(v in prop::array::uniform3(-100.0f64..100.0), on in 0usize..4000, stop in 0usize..4000) {
+        use multicontact_com::generator::{Command, CommandMode};
+        check_input(|k, i| if k >= on {
+            i.command = Command {
+                mode: if k >= on + stop { CommandMode::Stop } else { CommandMode::Walk },
+                velocity: [v[0], v[1]],
+                yaw_rate: v[2],
+            };
+        })?;
+    }
+    #[test]
+    fn gait_durations(d in prop::array::uniform4(0.0f64..1.0), trot in any::<bool>()) {
+        use multicontact_com::generator::params::Gait;
+        check_command_params(with_steps(|f| {
+            f.gait = if trot { Gait::Trot } else { Gait::Biped };
+            f.single_support = 0.2 + 2.8 * d[0];
+            f.double_support = 0.05 + 2.95 * d[1];
+            f.trot_two_limb = 0.2 + 2.8 * d[2];
+            f.trot_four_limb = 0.05 + 2.95 * d[3];
+        }))?;
+    }
+    #[test]
+    fn step_limits(width in 0.05f64..=1.0, fwd in 0.0f64..=1.0, back in 0.0f64..=1.0,
+                   side in 0.0f64..=0.5, turn in 0.0f64..=1.5, sep in 0.0f64..=1.0) {
+        check_command_params(with_steps(|f| {
+            f.step_width = width;
+            f.max_forward = fwd;
+            f.max_backward = back;
+            f.max_sideways = side;
+            f.max_turn = turn;
+            f.min_separation = sep;
+        }))?;
+    }
+    #[test]
+    fn idle_poses(v in prop::array::uniform3(-2.0f64..=2.0), limb in 0usize..4, follow in any::<bool>()) {
+        check_command_params(with_steps(|f| {
+            f.idle_follow_base = follow;
+            f.idle_pose[limb] = v;
+        }))?;
+    }
+}

@@ -38,6 +38,18 @@ def generator_fmu():
 
 
 @pytest.fixture(scope="session")
+def generator_friction(generator_fmu):
+    """The generator FMU's default friction coefficient μ (the `friction` start value)."""
+    from mcc_cosim.model import Fmu
+
+    fmu = Fmu(generator_fmu)
+    try:
+        return float(fmu.var("friction").start)
+    finally:
+        fmu.cleanup()
+
+
+@pytest.fixture(scope="session")
 def plant_fmu():
     if not paths.PLANT_FMU.is_file():
         import build_plant

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 from mcc_cosim import analysis
 from mcc_cosim import plan as plan_mod
-from mcc_cosim.model import Fmu
 
 
 @pytest.fixture(scope="module")
@@ -81,14 +80,9 @@ def test_zmp_feasible_every_cycle(run):
     assert z.max_cop_outside <= 1e-6, z
 
 
-def test_forces_inside_the_friction_pyramids(run, generator_fmu):
+def test_forces_inside_the_friction_pyramids(run, generator_friction):
     _, _, res = run
-    fmu = Fmu(generator_fmu)
-    try:
-        mu = float(fmu.var("friction").start)
-    finally:
-        fmu.cleanup()
-    excess, loaded = analysis.friction_excess(res, mu)
+    excess, loaded = analysis.friction_excess(res, generator_friction)
     assert loaded > len(res)  # at least one loaded limb per cycle
     assert excess <= 1e-9, excess
     assert res.plant("slips")[-1] == 0

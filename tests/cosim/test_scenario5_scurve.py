@@ -11,7 +11,6 @@ import pytest
 import robot_plant
 from mcc_cosim import analysis, evaluate
 from mcc_cosim import plan as plan_mod
-from mcc_cosim.model import Fmu
 
 
 @pytest.fixture(scope="module")
@@ -92,14 +91,9 @@ def test_zmp_inside_the_turned_support_polygon_every_cycle(run):
     assert z.max_cop_outside <= 1e-6, z
 
 
-def test_forces_inside_the_friction_pyramids(run, generator_fmu):
+def test_forces_inside_the_friction_pyramids(run, generator_friction):
     _, _, res = run
-    fmu = Fmu(generator_fmu)
-    try:
-        mu = float(fmu.var("friction").start)
-    finally:
-        fmu.cleanup()
-    excess, loaded = analysis.friction_excess(res, mu)
+    excess, loaded = analysis.friction_excess(res, generator_friction)
     assert loaded > len(res)
     assert excess <= 1e-9, excess
     assert res.plant("slips")[-1] == 0
