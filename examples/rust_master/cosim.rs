@@ -1,7 +1,6 @@
 //! The co-simulation: instances, the data exchange between them, initialization and the
 //! fixed-step loop.
 
-use crate::record::Recorder;
 use crate::system::{Connection, System};
 use fmu_host::fmi2::fmi2ValueReference;
 use fmu_host::{Causality, Fmu, Instance, LogEntry, Options, ValueType, Variable, WARNING};
@@ -291,16 +290,15 @@ pub fn initialize(
 }
 
 /// `n_steps` steps of `h` from t = 0: every instance steps from t_k = k·h with the inputs
-/// of the previous exchange, then outputs are read, recorded and passed on. `each(step)`
-/// runs after every step.
+/// of the previous exchange, then outputs are read, handed to `each(step, t, ios)` (t =
+/// the step's end: the caller records them) and passed on.
 pub fn run(
     instances: &[Instance],
     ios: &mut [Io],
     n_steps: usize,
     h: f64,
     scratch: &mut Scratch,
-    recorder: &mut Recorder,
-    mut each: impl FnMut(usize),
+    mut each: impl FnMut(usize, f64, &[Io]),
 ) -> Res<()> {
     for step in 0..n_steps {
         let t = step as f64 * h;
@@ -309,9 +307,8 @@ pub fn run(
                 .map_err(|e| format!("at t = {t} s: {e}"))?;
         }
         read_all(instances, ios)?;
-        recorder.record((step + 1) as f64 * h, ios);
+        each(step, (step + 1) as f64 * h, ios);
         write_all(instances, ios, scratch)?;
-        each(step);
     }
     Ok(())
 }

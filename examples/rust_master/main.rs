@@ -92,15 +92,10 @@ fn run() -> Res<()> {
     cosim::write_all(&instances, &ios, &mut scratch)?;
     let progress = Progress::new(args.progress, n_steps)?;
     let t_loop = Instant::now();
-    cosim::run(
-        &instances,
-        &mut ios,
-        n_steps,
-        h,
-        &mut scratch,
-        &mut recorder,
-        |step| progress.stepped(step),
-    )?;
+    cosim::run(&instances, &mut ios, n_steps, h, &mut scratch, |step, t, ios| {
+        recorder.record(t, ios);
+        progress.stepped(step);
+    })?;
     let loop_s = t_loop.elapsed().as_secs_f64();
     progress.finish();
     drop(gil);
