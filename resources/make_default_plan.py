@@ -59,25 +59,25 @@ class Plan:
     def phase(self, duration, ratios, note, com_height=None):
         """ratios: limb -> ratio for the limbs in contact (positions from self.x)."""
         self.out.append("")
-        self.out.append("[[phase]]    # t = %s .. %s s: %s" % (num(self.t), num(self.t + duration), note))
-        self.out.append("duration = %s" % num(duration))
+        self.out.append(f"[[phase]]    # t = {num(self.t)} .. {num(self.t + duration)} s: {note}")
+        self.out.append(f"duration = {num(duration)}")
         if com_height is not None:
-            self.out.append("com_height = %s    # [m] reached at the end of this phase" % num(com_height))
+            self.out.append(f"com_height = {num(com_height)}    # [m] reached at the end of this phase")
         for limb in ORDER:
             if limb in ratios:
-                self.out.append("[phase.contacts.%s]" % limb)
-                self.out.append("position = [%s, %s, 0.0]" % (num(self.x[limb]), num(Y[limb])))
-                self.out.append("ratio = %s" % num(ratios[limb]))
+                self.out.append(f"[phase.contacts.{limb}]")
+                self.out.append(f"position = [{num(self.x[limb])}, {num(Y[limb])}, 0.0]")
+                self.out.append(f"ratio = {num(ratios[limb])}")
         self.t += duration
 
     def biped_step(self, swing, land_x, com_height=None):
         support = "right_foot" if swing == "left_foot" else "left_foot"
-        self.phase(SINGLE_SUPPORT, {support: 1.0}, "single support on %s, %s swings" % (support, swing))
+        self.phase(SINGLE_SUPPORT, {support: 1.0}, f"single support on {support}, {swing} swings")
         self.x[swing] = land_x
         self.phase(
             DOUBLE_SUPPORT,
             {"left_foot": 0.5, "right_foot": 0.5},
-            "double support, %s landed at x = %s" % (swing, num(land_x)),
+            f"double support, {swing} landed at x = {num(land_x)}",
             com_height,
         )
 
@@ -170,7 +170,7 @@ def main():
         else:
             swing, support = ("right_hand", "left_foot"), ("left_hand", "right_foot")
         hand, foot = support
-        p.phase(TWO_LIMB, {hand: 0.4, foot: 0.6}, "two-limb support on %s + %s" % support)
+        p.phase(TWO_LIMB, {hand: 0.4, foot: 0.6}, "two-limb support on {} + {}".format(*support))
         p.x[swing[0]] = hand_x + TROT_STEP * k
         p.x[swing[1]] = feet_x + TROT_STEP * k
         last = k == steps

@@ -22,14 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-
-from mcc_cosim import analysis, evaluate, master_fmpy, paths, plots, scenarios  # noqa: E402
-from mcc_cosim import plan as plan_mod  # noqa: E402
-from mcc_cosim.exit import exit_now  # noqa: E402
-from mcc_cosim.model import Fmu  # noqa: E402
-from mcc_cosim.results import Result  # noqa: E402
+from mcc_cosim import analysis, evaluate, master_fmpy, paths, plots, scenarios
+from mcc_cosim import plan as plan_mod
+from mcc_cosim.exit import exit_now
+from mcc_cosim.model import Fmu
+from mcc_cosim.results import Result
 
 
 def rust_run(exe, sc, out):

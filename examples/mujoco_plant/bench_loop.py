@@ -11,14 +11,9 @@ import argparse
 import datetime
 import os
 import platform
-import sys
 from pathlib import Path
 
 import numpy as np
-
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parent / "cosim"))
 
 from mcc_cosim.exit import exit_now
 from mj_cosim import experiments, master

@@ -57,18 +57,15 @@ pitch / yaw and tilt, ``fallen`` and ``slips`` (see :class:`Robot`).
 
 import math
 from dataclasses import dataclass, fields
+from itertools import pairwise
+from typing import ClassVar
 
 import mujoco
 import numpy as np
 
-try:  # the kinematic plant's terrain (height map, seeded blocks), packed beside this file
-    from robot_plant import Terrain
-except ImportError:  # pragma: no cover - run from the repository
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "plant"))
-    from robot_plant import Terrain
+# the kinematic plant's terrain (height map, seeded blocks): packed beside this file in
+# the FMU's resources, installed beside it with the harness (examples/pyproject.toml)
+from robot_plant import Terrain
 
 LIMBS = ("leftFoot", "rightFoot", "leftHand", "rightHand")
 IS_FOOT = (True, True, False, False)
@@ -127,7 +124,7 @@ class Params:
     tiltLimit: float = 0.5236  # [rad] fall criterion (30 deg), (0, pi)
     fallHeight: float = 0.3  # [m] fall criterion: CoM below this above the lowest terrain
 
-    RANGES = {
+    RANGES: ClassVar[dict[str, tuple[float, float]]] = {
         "blockSize": (1e-3, 2.0), "blockHeight": (-0.1, 0.1), "blockFill": (0.0, 1.0),
         "blocksStartX": (-10.0, 10.0), "friction": (0.05, 2.0), "timestep": (1e-4, 0.005),
         "substeps": (1, 100), "legStiffness": (1e3, 1e7), "legDamping": (0.0, 1e5),
@@ -175,8 +172,8 @@ def terrain_boxes(terrain):
         ys.update(k * s for k in range(math.ceil(-Y_HALF / s), math.floor(Y_HALF / s) + 1))
     xs = sorted(v for v in xs if X_MIN <= v <= X_MAX)
     ys = sorted(v for v in ys if -Y_HALF <= v <= Y_HALF)
-    heights = [[terrain.height(0.5 * (xa + xb), 0.5 * (ya + yb)) for xa, xb in zip(xs, xs[1:])]
-               for ya, yb in zip(ys, ys[1:])]
+    heights = [[terrain.height(0.5 * (xa + xb), 0.5 * (ya + yb)) for xa, xb in pairwise(xs)]
+               for ya, yb in pairwise(ys)]
     base = min(0.0, min(min(row) for row in heights))
     boxes = []
     for j, row in enumerate(heights):
@@ -217,10 +214,14 @@ def build_mjcf(p, torso_pos, limb_q):
     out += [
         f'    <body name="torso" pos="{tx!r} {ty!r} {tz!r}">',
         '      <freejoint name="root"/>',
-        f'      <inertial pos="0 0 0" mass="{TORSO_MASS!r}" diaginertia="{TORSO_INERTIA[0]!r} '
-        f'{TORSO_INERTIA[1]!r} {TORSO_INERTIA[2]!r}"/>',
-        '      <geom name="torsoGeom" type="box" size="0.12 0.18 0.3" pos="0 0 0.1" mass="0" '
-        'contype="0" conaffinity="1"/>',
+        (
+            f'      <inertial pos="0 0 0" mass="{TORSO_MASS!r}" diaginertia="{TORSO_INERTIA[0]!r} '
+            f'{TORSO_INERTIA[1]!r} {TORSO_INERTIA[2]!r}"/>'
+        ),
+        (
+            '      <geom name="torsoGeom" type="box" size="0.12 0.18 0.3" pos="0 0 0.1" mass="0" '
+            'contype="0" conaffinity="1"/>'
+        ),
     ]
     for i, limb in enumerate(LIMBS):
         hx, hy, hz = HIPS[i]
@@ -262,7 +263,7 @@ def build_mjcf(p, torso_pos, limb_q):
 class Inputs:
     """The references a plant step uses (the generator's outputs), numpy arrays."""
 
-    __slots__ = ("com", "com_vel", "pos", "vel", "force", "moment", "stance")
+    __slots__ = ("com", "com_vel", "force", "moment", "pos", "stance", "vel")
 
     def __init__(self):
         self.com = np.array([0.0, 0.0, 0.8])
@@ -345,7 +346,7 @@ class Robot:
         d.qpos[self.slide_q.ravel()] = q0.ravel()
         mujoco.mj_forward(m, d)
         self._set_targets(u, 0.0, settle=True)
-        mujoco.mj_step(m, d, nstep=int(round(0.3 / p.timestep)))
+        mujoco.mj_step(m, d, nstep=round(0.3 / p.timestep))
         d.time = 0.0
         self._measure()
 

@@ -27,8 +27,11 @@ range and the call fails (pythonfmu makes that fmi2Fatal for the instance).
 
 import math
 
-from pythonfmu import Boolean, DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
+from pythonfmu import Boolean, DefaultExperiment, Fmi2Causality, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Status
+
+# the FMI side shared with the kinematic plant (this FMU carries robot_plant.py)
+from robot_plant import PlantSlave
 
 LIMBS = ("leftFoot", "rightFoot", "leftHand", "rightHand")
 AXES = ("x", "y", "z")
@@ -73,7 +76,7 @@ PARAM_DOC = {
 }
 
 
-class MujocoPlant(Fmi2Slave):
+class MujocoPlant(PlantSlave):
     """A legged robot in MuJoCo with position-controlled limbs and a stabilizer."""
 
     author = "multicontact-com examples"
@@ -139,55 +142,14 @@ class MujocoPlant(Fmi2Slave):
                            ("fallTime", "Time of the fall [s] (NaN while standing)")):
             self._y_vrs.append(self._register_out(name, k, desc + "."))
             k += 1
-        out = Fmi2Causality.output
-        disc = Fmi2Variability.discrete
-        self._t_vrs = []
-        for i, limb in enumerate(LIMBS):
-            var = Boolean(f"{limb}.touching", causality=out, variability=disc,
-                          description=f"The {limb} touches the terrain.", getter=(lambda i=i: self._touching[i]))
-            self.register_variable(var)
-            self._t_vrs.append(var.value_reference)
-        var = Boolean("fallen", causality=out, variability=disc, getter=lambda: self._fallen, description=(
-            "The robot has fallen (latched): torso tilt > tiltLimit, CoM lower than fallHeight above the "
-            "lowest terrain, or the torso touches the terrain."))
+        self._t_vrs = self._register_touching()
+        var = Boolean("fallen", causality=Fmi2Causality.output, variability=Fmi2Variability.discrete,
+                      getter=lambda: self._fallen, description=(
+                          "The robot has fallen (latched): torso tilt > tiltLimit, CoM lower than fallHeight "
+                          "above the lowest terrain, or the torso touches the terrain."))
         self.register_variable(var)
         self._t_vrs.append(var.value_reference)
-        slips = Integer("slips", causality=out, variability=disc, description=(
-            "Communication steps in which a limb carrying > 20 N slid over its contact at > 2 cm/s."))
-        self.register_variable(slips)
-        self._slips_vr = [slips.value_reference]
-
-    # ---- registration helpers -------------------------------------------------------
-    def _register_in(self, name, k, desc):
-        def get(k=k):
-            return self._u[k]
-
-        def put(v, k=k):
-            self._u[k] = float(v)
-
-        var = Real(name, causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
-                   description=desc, getter=get, setter=put)
-        self.register_variable(var)
-        return var.value_reference
-
-    def _register_bool_in(self, i, limb):
-        def get(i=i):
-            return self._stance[i]
-
-        def put(v, i=i):
-            self._stance[i] = bool(v)
-
-        var = Boolean(f"{limb}.ref.inContact", causality=Fmi2Causality.input,
-                      variability=Fmi2Variability.discrete, getter=get, setter=put,
-                      description=f"The {limb} stands (generator output {limb}.inContact).")
-        self.register_variable(var)
-        return var.value_reference
-
-    def _register_out(self, name, k, desc):
-        var = Real(name, causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
-                   description=desc, getter=(lambda k=k: self._y[k]))
-        self.register_variable(var)
-        return var.value_reference
+        self._register_slips("Communication steps in which a limb carrying > 20 N slid over its contact at > 2 cm/s.")
 
     # ---- fast paths for the block transfers a master does every step -----------------
     def set_real(self, vrs, values):
@@ -205,45 +167,14 @@ class MujocoPlant(Fmi2Slave):
             return
         super().set_real(vrs, values)
 
-    def get_real(self, vrs):
-        if self._in_init:
-            self._init_outputs()
-        if vrs == self._y_vrs:
-            return self._y
-        return super().get_real(vrs)
-
-    def set_boolean(self, vrs, values):
-        if vrs == self._b_vrs:
-            self._stance = list(values)
-            return
-        super().set_boolean(vrs, values)
-
-    def get_boolean(self, vrs):
-        if self._in_init:
-            self._init_outputs()
-        if vrs == self._t_vrs:
-            return self._touching + [self._fallen]
-        return super().get_boolean(vrs)
-
-    def get_integer(self, vrs):
-        if self._in_init:
-            self._init_outputs()
-        if vrs == self._slips_vr:
-            return [self.slips]
-        return super().get_integer(vrs)
+    def _boolean_outputs(self):
+        return self._touching + [self._fallen]
 
     # ---- FMI ----------------------------------------------------------------------------
     def _fail(self, error):
         """Log ``error`` through the FMI logger, then raise it (pythonfmu: fmi2Fatal)."""
         self.log(f"{self.instance_name}: {type(error).__name__}: {error}", Fmi2Status.error)
         raise error
-
-    def enter_initialization_mode(self):
-        self._in_init = True
-
-    def exit_initialization_mode(self):
-        self._init_outputs()
-        self._in_init = False
 
     def _params(self):
         mr = self._mr

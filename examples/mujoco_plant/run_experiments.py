@@ -12,13 +12,8 @@ short (seeds 1-4), no push sweep: what the main job runs. ``--seeds 1-100 --push
 
 import argparse
 import math
-import sys
 import time
 from pathlib import Path
-
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parent / "cosim"))
 
 from mcc_cosim.exit import exit_now
 from mj_cosim import experiments as E

@@ -199,7 +199,100 @@ class Terrain:
         return h
 
 
-class RobotPlant(Fmi2Slave):
+class PlantSlave(Fmi2Slave):
+    """The FMI side that this project's plant slaves share (:class:`RobotPlant`, and the
+    MuJoCo plant's ``MujocoPlant``, whose FMU carries this module): Real inputs in the list
+    ``_u``, the limbs' ``<limb>.ref.inContact`` in ``_stance``, Real outputs in ``_y``,
+    ``<limb>.touching`` in ``_touching``, each variable registered with its index; the
+    Real output block and ``slips`` that a master reads every step answered from them;
+    in initialization mode the outputs follow the current parameters and inputs (the
+    subclass's ``_init_outputs``)."""
+
+    # ---- registration helpers -------------------------------------------------------
+    def _register_in(self, name, k, desc):
+        def get(k=k):
+            return self._u[k]
+
+        def put(v, k=k):
+            self._u[k] = float(v)
+
+        var = Real(name, causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
+                   description=desc, getter=get, setter=put)
+        self.register_variable(var)
+        return var.value_reference
+
+    def _register_bool_in(self, i, limb):
+        def get(i=i):
+            return self._stance[i]
+
+        def put(v, i=i):
+            self._stance[i] = bool(v)
+
+        var = Boolean(f"{limb}.ref.inContact", causality=Fmi2Causality.input,
+                      variability=Fmi2Variability.discrete, getter=get, setter=put,
+                      description=f"The {limb} stands (generator output {limb}.inContact).")
+        self.register_variable(var)
+        return var.value_reference
+
+    def _register_out(self, name, k, desc):
+        var = Real(name, causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
+                   description=desc, getter=(lambda k=k: self._y[k]))
+        self.register_variable(var)
+        return var.value_reference
+
+    def _register_touching(self):
+        """The ``<limb>.touching`` outputs; returns their value references."""
+        vrs = []
+        for i, limb in enumerate(LIMBS):
+            var = Boolean(f"{limb}.touching", causality=Fmi2Causality.output, variability=Fmi2Variability.discrete,
+                          description=f"The {limb} touches the terrain.", getter=(lambda i=i: self._touching[i]))
+            self.register_variable(var)
+            vrs.append(var.value_reference)
+        return vrs
+
+    def _register_slips(self, description):
+        """The Integer output ``slips`` (attribute ``slips``)."""
+        var = Integer("slips", causality=Fmi2Causality.output, variability=Fmi2Variability.discrete,
+                      description=description)
+        self.register_variable(var)
+        self._slips_vr = [var.value_reference]
+
+    # ---- fast paths for the block transfers a master does every step -----------------
+    def _outputs(self, vrs, block_vrs, block, other):
+        """``block()`` when ``vrs`` is the block a master reads every step, else
+        ``other(vrs)``; in initialization mode computed from the current inputs first."""
+        if self._in_init:
+            self._init_outputs()
+        return block() if vrs == block_vrs else other(vrs)
+
+    def get_real(self, vrs):
+        return self._outputs(vrs, self._y_vrs, lambda: self._y, super().get_real)
+
+    def get_integer(self, vrs):
+        return self._outputs(vrs, self._slips_vr, lambda: [self.slips], super().get_integer)
+
+    def get_boolean(self, vrs):
+        return self._outputs(vrs, self._t_vrs, self._boolean_outputs, super().get_boolean)
+
+    def _boolean_outputs(self):
+        """The Boolean outputs of ``_t_vrs``: ``<limb>.touching``."""
+        return self._touching
+
+    def set_boolean(self, vrs, values):
+        if vrs == self._b_vrs:
+            self._stance = list(values)
+            return
+        super().set_boolean(vrs, values)
+
+    def enter_initialization_mode(self):
+        self._in_init = True
+
+    def exit_initialization_mode(self):
+        self._init_outputs()
+        self._in_init = False
+
+
+class RobotPlant(PlantSlave):
     """Limbs that follow their references onto a height-map terrain, with contact wrenches."""
 
     author = "multicontact-com examples"
@@ -231,7 +324,7 @@ class RobotPlant(Fmi2Slave):
         self._u = [0.0] * N_IN  # real inputs, see IN_PER_LIMB
         for f in range(len(FEET_NAMES)):
             self._u[N_ORIENT + 4 * f] = 1.0  # identity orientation
-        self._standing = [False] * len(LIMBS)  # <limb>.ref.inContact
+        self._stance = [False] * len(LIMBS)  # <limb>.ref.inContact
         self._y = [0.0] * N_OUT  # real outputs, see OUT_PER_LIMB
         self._touching = [False] * len(LIMBS)
         self.slips = 0
@@ -265,9 +358,6 @@ class RobotPlant(Fmi2Slave):
         ):
             self.register_variable(Real(name, causality=par, variability=fixed, description=desc))
 
-        out = Fmi2Causality.output
-        cont = Fmi2Variability.continuous
-        disc = Fmi2Variability.discrete
         self._u_vrs = []
         for i, limb in enumerate(LIMBS):
             b = IN_PER_LIMB * i
@@ -307,51 +397,9 @@ class RobotPlant(Fmi2Slave):
         for a, ax in enumerate(AXES):
             self._y_vrs.append(self._register_out(
                 f"com.{ax}", OUT_PER_LIMB * len(LIMBS) + a, f"Plant CoM position [m], {ax}."))
-        self._t_vrs = []
-        for i, limb in enumerate(LIMBS):
-            var = Boolean(f"{limb}.touching", causality=out, variability=disc,
-                          description=f"The {limb} touches the terrain.",
-                          getter=(lambda i=i: self._touching[i]))
-            self.register_variable(var)
-            self._t_vrs.append(var.value_reference)
-        slips = Integer("slips", causality=out, variability=disc, description=(
-            "Cycles in which a standing limb's commanded force left the friction pyramid."))
-        self.register_variable(slips)
-        self._slips_vr = [slips.value_reference]
+        self._t_vrs = self._register_touching()
+        self._register_slips("Cycles in which a standing limb's commanded force left the friction pyramid.")
         self._n_u = len(self._u_vrs)
-        self._cont = cont
-
-    # ---- registration helpers -------------------------------------------------------
-    def _register_in(self, name, k, desc):
-        def get(k=k):
-            return self._u[k]
-
-        def put(v, k=k):
-            self._u[k] = float(v)
-
-        var = Real(name, causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
-                   description=desc, getter=get, setter=put)
-        self.register_variable(var)
-        return var.value_reference
-
-    def _register_bool_in(self, i, limb):
-        def get(i=i):
-            return self._standing[i]
-
-        def put(v, i=i):
-            self._standing[i] = bool(v)
-
-        var = Boolean(f"{limb}.ref.inContact", causality=Fmi2Causality.input,
-                      variability=Fmi2Variability.discrete, getter=get, setter=put,
-                      description=f"The {limb} stands (generator output {limb}.inContact).")
-        self.register_variable(var)
-        return var.value_reference
-
-    def _register_out(self, name, k, desc):
-        var = Real(name, causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
-                   description=desc, getter=(lambda k=k: self._y[k]))
-        self.register_variable(var)
-        return var.value_reference
 
     # ---- fast paths for the block transfers a master does every step -----------------
     def set_real(self, vrs, values):
@@ -360,37 +408,7 @@ class RobotPlant(Fmi2Slave):
             return
         super().set_real(vrs, values)
 
-    def get_real(self, vrs):
-        if self._in_init:
-            self._init_outputs()
-        if vrs == self._y_vrs:
-            return self._y
-        return super().get_real(vrs)
-
-    def get_integer(self, vrs):
-        if self._in_init:
-            self._init_outputs()
-        if vrs == self._slips_vr:
-            return [self.slips]
-        return super().get_integer(vrs)
-
-    def set_boolean(self, vrs, values):
-        if vrs == self._b_vrs:
-            self._standing = values  # a fresh list of bools from the FMI wrapper
-            return
-        super().set_boolean(vrs, values)
-
-    def get_boolean(self, vrs):
-        if self._in_init:
-            self._init_outputs()
-        if vrs == self._t_vrs:
-            return self._touching
-        return super().get_boolean(vrs)
-
     # ---- FMI ----------------------------------------------------------------------------
-    def enter_initialization_mode(self):
-        self._in_init = True
-
     def _fail(self, error):
         """Report ``error`` through the FMI logger, then raise it. pythonfmu turns an
         exception into fmi2Fatal and frees the Python object (the instance is dead: a
@@ -398,14 +416,6 @@ class RobotPlant(Fmi2Slave):
         exception's text to the logger, but it does flush the log queue first."""
         self.log(f"{self.instance_name}: {error}", Fmi2Status.error)
         raise error
-
-    def exit_initialization_mode(self):
-        try:
-            self._setup()
-            self._update(0.0, init=True)
-        except ValueError as e:
-            self._fail(e)
-        self._in_init = False
 
     def _init_outputs(self):
         """In initialization mode, outputs follow the current parameters and inputs."""
@@ -467,7 +477,7 @@ class RobotPlant(Fmi2Slave):
         # reports the commanded wrench) and patch what the terrain changes.
         y = u[:N_OUT]
         touching = self._touching
-        standing = self._standing
+        standing = self._stance
         rest = self._rest
         geo = self._geo
         z_top = self._z_top

@@ -11,10 +11,10 @@ its commit.
 import hashlib
 import os
 
+from test_rust_master import master, run, scenario_args  # noqa: F401  (fixture)
+
 from mcc_cosim import master_fmpy, scenarios
 from mcc_cosim.paths import REPO
-
-from test_rust_master import master, run, scenario_args  # noqa: F401  (fixture)
 
 GOLDEN = REPO / "tests" / "golden" / "cosim.txt"
 

@@ -6,6 +6,7 @@ import zipfile
 
 import numpy as np
 import pytest
+
 from mcc_cosim import connections, master_libcosim, scenarios, ssp
 from mcc_cosim.model import Fmu
 from mcc_cosim.paths import CONNECTIONS_CSV, GENERATOR, PLANT

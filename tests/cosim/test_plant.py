@@ -6,25 +6,18 @@ import random
 
 import pytest
 from fmpy.validation import validate_fmu
-from mcc_cosim.model import Fmu, FmuError, Instance
+
+from mcc_cosim.model import FmuError
+from mcc_cosim.testing import SteppedPlant, plant_fixture, uncarried_imports
 
 REF_CONTACT = ".ref.inContact"
 
 
-class Plant:
+class Plant(SteppedPlant):
     def __init__(self, path, **params):
-        self.fmu = Fmu(path)
+        super().__init__(path, **params)
         # the limbs as the plant's modelDescription names them (`<limb>.ref.inContact`)
         self.limbs = [n[:-len(REF_CONTACT)] for n in self.fmu.vars if n.endswith(REF_CONTACT)]
-        self.i = Instance(self.fmu, "plant")
-        self.i.setup(0.0)
-        for k, v in params.items():
-            self.i.set(k, v)
-        self.t = 0.0
-
-    def init(self):
-        self.i.enter_init()
-        self.i.exit_init()
 
     def ref(self, limb, pos=None, force=None, moment=None, vz=None, standing=None):
         for what, vals in (("position", pos), ("force", force), ("moment", moment)):
@@ -36,30 +29,11 @@ class Plant:
         if standing is not None:
             self.i.set(f"{limb}.ref.inContact", standing)
 
-    def step(self, h=0.005):
-        self.i.do_step(self.t, h)
-        self.t += h
-
     def out(self, limb, what):
         return tuple(self.i.get(f"{limb}.{what}.{a}") for a in "xyz")
 
-    def close(self):
-        self.i.close()
-        self.fmu.cleanup()
 
-
-@pytest.fixture
-def plant(plant_fmu):
-    made = []
-
-    def make(**params):
-        p = Plant(plant_fmu, **params)
-        made.append(p)
-        return p
-
-    yield make
-    for p in made:
-        p.close()
+plant = plant_fixture(Plant)
 
 
 def park_all(p, z=1.0):
@@ -79,6 +53,12 @@ def terrain_height(p, x, y, limb="leftHand"):
 
 def test_validates(plant_fmu):
     assert validate_fmu(str(plant_fmu)) == []
+
+
+def test_the_fmu_carries_every_module_it_imports(plant_fmu):
+    # the standard library and pythonfmu (packed by pythonfmu) only: no module of the
+    # harness (mcc_cosim) that a host without this checkout would lack
+    assert uncarried_imports(plant_fmu) == {}
 
 
 def test_flat_and_step_terrain(plant):
@@ -218,7 +198,7 @@ def test_com_follows_its_reference(plant):
     q.i.set("com.ref.x", 1.0)
     x = 0.0
     for _ in range(3):
-        q.step(h)
+        q.step(h=h)
         x += (1.0 - x) * (1.0 - math.exp(-h / tau))
         assert q.i.get("com.x") == pytest.approx(x, rel=1e-12)
 

@@ -7,6 +7,7 @@ import sys
 
 import numpy as np
 import pytest
+
 from mcc_cosim import scenarios, ssp
 from mcc_cosim.paths import REPO
 from mcc_cosim.results import Result

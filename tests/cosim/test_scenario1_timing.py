@@ -2,10 +2,9 @@
 right-foot landing and 2 cm lower under the first left-foot landing. The contacts come
 from the plant's terrain; the generator must shorten / extend those single supports."""
 
-import math
 
-import numpy as np
 import pytest
+
 from mcc_cosim import analysis, scenarios
 
 H = scenarios.STEP
@@ -48,19 +47,12 @@ def test_flat_landings_are_on_time_within_the_detection_delay(run):
         assert 0 <= s <= 4 * H + 1e-9, (j, s)
 
 
-def test_every_later_contact_is_made(run):
+def test_the_early_and_late_contacts_are_at_the_terrain_height(run):
+    # every contact made where planned in x/y, none missed: tests/cosim/test_every_scenario.py
     _, plan, res = run
-    lands = analysis.landings(res, plan)
-    assert [(x.phase, x.limb) for x in lands] == plan.landings()
-    for x in lands:
-        assert x.touching and x.detected, x
-        # landed where planned in x/y; at the terrain height in z
-        assert math.hypot(x.position[0] - x.planned[0], x.position[1] - x.planned[1]) < 1e-9
-    heights = {x.phase: x.position[2] for x in lands}
+    heights = {x.phase: x.position[2] for x in analysis.landings(res, plan)}
     assert heights[1] == pytest.approx(scenarios.EARLY_DZ, abs=1e-12)
     assert heights[3] == pytest.approx(scenarios.LATE_DZ, abs=1e-12)
-    assert res.gen("missedContacts")[-1] == 0
-    assert int(res.gen("phase")[-1]) == len(plan.phases) - 1
 
 
 def test_com_is_continuous(run):
@@ -72,17 +64,10 @@ def test_com_is_continuous(run):
     assert analysis.max_step_change(res, [f"plant.com.{a}" for a in "xyz"]) < 0.5 * H
 
 
-def test_zmp_inside_the_support_polygon_every_cycle(run):
-    _, plan, res = run
-    z = analysis.zmp_check(res, plan.vertices)
-    assert z.airborne == 0
-    assert z.max_outside <= 1e-6, z
-    assert z.max_cop_outside <= 1e-6, z
-    assert analysis.nan_columns(res) == []
-
-
 def test_the_generator_reports_the_shifts_it_made(run):
     _, plan, res = run
     total = sum(s for _, _, s in analysis.timing_shifts(res, plan))
     assert res.gen("timingShift")[-1] == pytest.approx(total, abs=1e-9)
-    assert np.all(res.gen("qpStatus") < 2)
+
+
+# No NaN, the QP, the ZMP in the support polygon, friction: tests/cosim/test_every_scenario.py

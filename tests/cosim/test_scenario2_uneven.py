@@ -1,10 +1,10 @@
 """Scenario 2 (paper §IV-B): the default plan (biped walk, waist lowered 0.2 m, quadruped
 trot, back to biped) on seeded random 1 cm blocks, closed loop through fmpy."""
 
-import math
 
 import numpy as np
 import pytest
+
 from mcc_cosim import analysis
 from mcc_cosim import plan as plan_mod
 
@@ -15,15 +15,7 @@ def run(uneven_run):
     return sc, sc.plan(), res
 
 
-def test_every_planned_contact_is_made_and_none_missed(run):
-    _, plan, res = run
-    lands = analysis.landings(res, plan)
-    assert [(x.phase, x.limb) for x in lands] == plan.landings()
-    for x in lands:
-        assert x.touching and x.detected, x
-        assert math.hypot(x.position[0] - x.planned[0], x.position[1] - x.planned[1]) < 1e-9, x
-    assert res.gen("missedContacts")[-1] == 0
-    assert int(res.gen("phase")[-1]) == len(plan.phases) - 1
+# Every planned contact made, none missed: tests/cosim/test_every_scenario.py
 
 
 def test_the_blocks_make_the_timing_move(run):
@@ -66,23 +58,4 @@ def test_final_com_reaches_the_goal(run):
     assert np.linalg.norm(com - goal) < 0.05, (com, goal)
 
 
-def test_no_nan_and_the_qp_never_fails(run):
-    _, _, res = run
-    assert analysis.nan_columns(res) == []
-    assert np.all(res.gen("qpStatus") < 2)
-
-
-def test_zmp_feasible_every_cycle(run):
-    _, plan, res = run
-    z = analysis.zmp_check(res, plan.vertices)
-    assert z.airborne == 0
-    assert z.max_outside <= 1e-6, z
-    assert z.max_cop_outside <= 1e-6, z
-
-
-def test_forces_inside_the_friction_pyramids(run, generator_friction):
-    _, _, res = run
-    excess, loaded = analysis.friction_excess(res, generator_friction)
-    assert loaded > len(res)  # at least one loaded limb per cycle
-    assert excess <= 1e-9, excess
-    assert res.plant("slips")[-1] == 0
+# No NaN, the QP, the ZMP in the support polygon, friction: tests/cosim/test_every_scenario.py

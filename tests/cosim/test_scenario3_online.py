@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from mcc_cosim import analysis, scenarios
 from mcc_cosim import plan as plan_mod
 
@@ -73,7 +74,7 @@ def test_new_plan_is_executed(run):
 
 
 def test_continuity_across_the_changes(run):
-    _, plan, res, ch = run
+    _, _, res, ch = run
     t = res.time
     steady = max(analysis.max_step_change(res, [f"generator.com.{a}"]) for a in "xyz")
     for _, te, _ in ch.log:
@@ -84,6 +85,5 @@ def test_continuity_across_the_changes(run):
                 jump = np.max(np.abs(np.diff(res[name][w])))
                 assert jump < bound, (te, name, jump)
     assert steady < 0.5 * H
-    z = analysis.zmp_check(res, plan.vertices)
-    assert z.max_outside <= 1e-6 and z.max_cop_outside <= 1e-6, z
-    assert analysis.nan_columns(res) == []
+    # no NaN and the ZMP in the support polygon across the changes, in every cycle:
+    # tests/cosim/test_every_scenario.py

@@ -4,6 +4,7 @@ distribution of the timing shifts."""
 import collections
 
 import pytest
+
 from mcc_cosim import evaluate, master_fmpy, scenarios
 
 H = scenarios.STEP

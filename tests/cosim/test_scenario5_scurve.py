@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+
 import robot_plant
 from mcc_cosim import analysis, evaluate
 from mcc_cosim import plan as plan_mod
@@ -77,23 +78,5 @@ def test_the_walk_follows_the_commands_and_stops_at_their_pose(run):
     assert s["success"], s
 
 
-def test_no_nan_and_the_qp_never_fails(run):
-    _, _, res = run
-    assert analysis.nan_columns(res) == []
-    assert np.all(res.gen("qpStatus") < 2)
-
-
-def test_zmp_inside_the_turned_support_polygon_every_cycle(run):
-    _, vertices, res = run
-    z = analysis.zmp_check(res, vertices)
-    assert z.airborne == 0
-    assert z.max_outside <= 1e-6, z
-    assert z.max_cop_outside <= 1e-6, z
-
-
-def test_forces_inside_the_friction_pyramids(run, generator_friction):
-    _, _, res = run
-    excess, loaded = analysis.friction_excess(res, generator_friction)
-    assert loaded > len(res)
-    assert excess <= 1e-9, excess
-    assert res.plant("slips")[-1] == 0
+# No NaN, the QP, the ZMP in the turned support polygon, friction:
+# tests/cosim/test_every_scenario.py

@@ -5,49 +5,14 @@ is built here when missing (pythonfmu, about a second). The runs the tests share
 computed once per session.
 """
 
-import sys
-from pathlib import Path
-
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "examples" / "mujoco_plant"))
-sys.path.insert(0, str(REPO / "examples" / "plant"))
-sys.path.insert(0, str(REPO / "examples" / "cosim"))
-
-from mcc_cosim.exit import exit_now
+# pythonfmu 0.7 can abort a process at exit: leave with pytest's status (mcc_cosim.exit).
+from mcc_cosim.exit import pytest_sessionfinish, pytest_unconfigure  # noqa: F401
+from mcc_cosim.testing import fmu_fixtures
 from mj_cosim import experiments, master, paths
 
-_STATUS = {}
-
-
-def pytest_sessionfinish(session, exitstatus):
-    _STATUS["code"] = int(exitstatus)
-
-
-def pytest_unconfigure(config):
-    # pythonfmu 0.7 can abort a process at exit (see examples/cosim/mcc_cosim/exit.py).
-    if "code" in _STATUS:
-        exit_now(_STATUS["code"])
-
-
-@pytest.fixture(scope="session")
-def generator_fmu():
-    return paths.generator_fmu()
-
-
-@pytest.fixture(scope="session")
-def plant_fmu():
-    if not paths.PLANT_FMU.is_file():
-        import build_mujoco_plant
-
-        build_mujoco_plant.build(paths.PLANT_FMU)
-    return paths.PLANT_FMU
-
-
-@pytest.fixture(scope="session")
-def fmus(generator_fmu, plant_fmu):
-    return generator_fmu, plant_fmu
+generator_fmu, plant_fmu, fmus = fmu_fixtures(paths)
 
 
 def simulate(sc):

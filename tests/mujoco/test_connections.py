@@ -2,10 +2,12 @@
 the measured-position inputs (issue 13 (b)) and of negative normal forces (issue 13 (a))."""
 
 import pytest
+
 from mcc_cosim import connections as base
+from mcc_cosim.exchange import Exchange
 from mcc_cosim.model import Fmu
 from mcc_cosim.paths import GENERATOR, PLANT
-from mj_cosim import connections, master
+from mj_cosim import connections
 from mj_cosim.paths import CONNECTIONS_CSV
 
 
@@ -56,11 +58,12 @@ class _Block:
 def test_negative_normal_forces_reach_the_generator_unchanged():
     # The generator takes a finite pulling force as "not in contact": the master must not
     # alter what the plant measures.
-    m = master.Master.__new__(master.Master)
+    # (the master's transfers: mcc_cosim.exchange.Exchange)
+    m = Exchange.__new__(Exchange)
     src = (PLANT, "Real")
     m.targets = {(GENERATOR, "Real"): [(src, 0, "leftFoot.measured.force.x"),
                                        (src, 1, "leftFoot.measured.force.z"),
                                        (src, 2, "rightFoot.measured.force.z")]}
     m.target_blocks = {(GENERATOR, "Real"): _Block()}
-    m._write(GENERATOR, {PLANT: {"Real": [-5.0, -12.5, 30.0]}})
+    m.write(GENERATOR, {PLANT: {"Real": [-5.0, -12.5, 30.0]}})
     assert m.target_blocks[(GENERATOR, "Real")].values == [-5.0, -12.5, 30.0]

@@ -3,6 +3,7 @@ flat floor with the MuJoCo plant, timing adjustment on."""
 
 import numpy as np
 import pytest
+
 from mj_cosim import experiments as E
 
 

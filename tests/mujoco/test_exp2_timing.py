@@ -3,6 +3,7 @@ robot keeps its balance; without it the plant punishes the early and the late co
 
 import pytest
 from conftest import simulate
+
 from mj_cosim import experiments as E
 
 

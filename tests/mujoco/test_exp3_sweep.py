@@ -3,6 +3,7 @@
 and a dying worker process become failure rows, a rerun skips the rows already there."""
 
 import pytest
+
 from mj_cosim import sweep
 
 SEEDS = (1, 2, 3, 4)

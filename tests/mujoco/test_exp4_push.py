@@ -5,6 +5,7 @@ push sweep (``run_experiments.py --pushes``), not here."""
 
 import pytest
 from conftest import simulate
+
 from mj_cosim import experiments as E
 
 

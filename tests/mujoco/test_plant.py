@@ -4,12 +4,14 @@ terrain geoms against the kinematic plant's height map, the fall criterion, erro
 import math
 import random
 
-import mjplant_robot as mr
 import mujoco
 import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
-from mcc_cosim.model import Fmu, FmuError, Instance
+
+import mjplant_robot as mr
+from mcc_cosim.model import Fmu, FmuError
+from mcc_cosim.testing import SteppedPlant, plant_fixture, uncarried_imports
 from robot_plant import Terrain
 
 LIMBS = mr.LIMBS
@@ -18,15 +20,7 @@ STAND = {"leftFoot": (0.0, 0.1, 0.0), "rightFoot": (0.0, -0.1, 0.0),
 WEIGHT = mr.TOTAL_MASS * 9.81
 
 
-class Plant:
-    def __init__(self, path, **params):
-        self.fmu = Fmu(path)
-        self.i = Instance(self.fmu, "plant")
-        self.i.setup(0.0)
-        for k, v in params.items():
-            self.i.set(k, v)
-        self.t = 0.0
-
+class Plant(SteppedPlant):
     def stand(self):
         """References of the initial double support of the bundled plan."""
         for limb, p in STAND.items():
@@ -38,39 +32,21 @@ class Plant:
         for a, v in zip("xyz", (0.0, 0.0, 0.8), strict=True):
             self.i.set(f"com.ref.{a}", v)
 
-    def init(self):
-        self.i.enter_init()
-        self.i.exit_init()
-
-    def step(self, n=1, h=0.005):
-        for _ in range(n):
-            self.i.do_step(self.t, h)
-            self.t += h
-
     def vec(self, name):
         return np.array([self.i.get(f"{name}.{a}") for a in "xyz"])
 
-    def close(self):
-        self.i.close()
-        self.fmu.cleanup()
 
-
-@pytest.fixture
-def plant(plant_fmu):
-    made = []
-
-    def make(**params):
-        p = Plant(plant_fmu, **params)
-        made.append(p)
-        return p
-
-    yield make
-    for p in made:
-        p.close()
+plant = plant_fixture(Plant)
 
 
 def test_validates(plant_fmu):
     assert validate_fmu(str(plant_fmu)) == []
+
+
+def test_the_fmu_carries_every_module_it_imports(plant_fmu):
+    # its own modules and the kinematic plant's robot_plant.py are packed; the host needs
+    # mujoco and numpy, nothing of the harness (mcc_cosim, mj_cosim)
+    assert uncarried_imports(plant_fmu, {"mujoco", "numpy"}) == {}
 
 
 def test_interface_is_a_superset_of_the_kinematic_plants(plant_fmu):

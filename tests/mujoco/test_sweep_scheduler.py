@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import pytest
+
 from mj_cosim import sweep
 
 DASK = Path(sys.executable).parent / "dask"

@@ -10,14 +10,12 @@ instantiation); the tests drive their raw `FMU2Slave`, whose calls raise fmpy's
 import os
 import pathlib
 import subprocess
-import sys
 
 import pytest
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "examples" / "cosim"))
+from mcc_cosim import model
 
-from mcc_cosim import model  # noqa: E402
+ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def build_fmu():

@@ -1,6 +1,7 @@
 """MultiContactCoM.fmu in fmpy: validation, simulation, FMU state, call order, bad inputs."""
 
 import math
+import pathlib
 from ctypes import c_double, c_uint
 
 import pytest
@@ -32,6 +33,14 @@ def run(fmu, s, t, n):
         t += fmu.dt
         snaps.append(fmu.snapshot(s))
     return t, snaps
+
+
+def running(fmu, cycles):
+    """A new instance, initialized and run ``cycles`` control cycles: (slave, time)."""
+    s = fmu.slave()
+    init(s)
+    t, _ = run(fmu, s, 0.0, cycles)
+    return s, t
 
 
 def expect_error(fmu, s, call, *needles, status=fmi2Error):
@@ -67,9 +76,7 @@ def test_simulate_default_plan_to_its_end(fmu):
 
 
 def test_manual_stepping_and_fmu_state_rollback_bit_exact(fmu):
-    s = fmu.slave()
-    init(s)
-    t, _ = run(fmu, s, 0.0, 200)
+    s, t = running(fmu, 200)
     state = s.getFMUstate()
     t1, first = run(fmu, s, t, 150)
     s.setFMUstate(state)
@@ -127,6 +134,13 @@ def with_fresh_instance_after_reset(fmu, s):
     assert s.getReal([fmu.vr["com.z"]])[0] > 0.0
 
 
+def recovers_and_frees(fmu, s):
+    """After an error the instance, reset, runs again; then it is terminated and freed."""
+    with_fresh_instance_after_reset(fmu, s)
+    s.terminate()
+    s.freeInstance()
+
+
 BAD_PARAMETERS = [
     ("mass <= 0", lambda f, s: s.setReal([f.vr["mass"]], [-65.0]), ["`mass`"]),
     ("mass = 0", lambda f, s: s.setReal([f.vr["mass"]], [0.0]), ["`mass`"]),
@@ -166,9 +180,7 @@ def test_bad_parameter_fails_at_exit_initialization_mode(fmu, what, setter, need
     s.enterInitializationMode()
     setter(fmu, s)
     expect_error(fmu, s, s.exitInitializationMode, "fmi2ExitInitializationMode", *needles)
-    with_fresh_instance_after_reset(fmu, s)
-    s.terminate()
-    s.freeInstance()
+    recovers_and_frees(fmu, s)
 
 
 def test_bad_plan_during_run_keeps_the_old_plan(fmu):
@@ -182,7 +194,7 @@ def test_bad_plan_during_run_keeps_the_old_plan(fmu):
         ("initial_com_height = 0.8\n[[phase]\n", "line 2"),
         (DEFAULT_PLAN_TEXT_BAD_RATIO, "ratio"),
     ]:
-        msg = expect_error(fmu, a, lambda: a.setString([fmu.vr["plan"]], [text]), "`plan`", needle)
+        msg = expect_error(fmu, a, lambda text=text: a.setString([fmu.vr["plan"]], [text]), "`plan`", needle)
         assert "old plan keeps running" in msg
     assert run(fmu, a, t, 100)[1] == run(fmu, b, t, 100)[1]
     with_fresh_instance_after_reset(fmu, a)
@@ -192,11 +204,9 @@ def test_bad_plan_during_run_keeps_the_old_plan(fmu):
 
 
 def test_valid_plan_during_run_replans(fmu):
-    s = fmu.slave()
-    init(s)
-    t, _ = run(fmu, s, 0.0, 300)
+    s, t = running(fmu, 300)
     assert s.getInteger([fmu.vr["phase"]])[0] > 0
-    plan = open(f"{fmu.dir}/resources/default_plan.toml").read()
+    plan = pathlib.Path(fmu.dir, "resources", "default_plan.toml").read_text()
     s.setString([fmu.vr["plan"]], [plan])
     assert s.getString([fmu.vr["plan"]])[0].decode() == plan
     run(fmu, s, t, 10)
@@ -208,33 +218,25 @@ def test_valid_plan_during_run_replans(fmu):
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
 @pytest.mark.parametrize("name", ["leftFoot.measured.force.z", "rightHand.measured.moment.y", "modification.comHeightOffset"])
 def test_non_finite_input_is_refused_without_advancing(fmu, name, value):
-    s = fmu.slave()
-    init(s)
-    t, _ = run(fmu, s, 0.0, 20)
+    s, t = running(fmu, 20)
     before = fmu.snapshot(s)
     s.setReal([fmu.vr[name]], [value])
     expect_error(fmu, s, lambda: s.doStep(t, fmu.dt), "fmi2DoStep", name, "not finite")
     assert fmu.snapshot(s) == before
     s.setReal([fmu.vr[name]], [0.0])
     s.doStep(t, fmu.dt)
-    with_fresh_instance_after_reset(fmu, s)
-    s.terminate()
-    s.freeInstance()
+    recovers_and_frees(fmu, s)
 
 
 def test_communication_point_and_step_size_are_checked(fmu):
-    s = fmu.slave()
-    init(s)
-    t, _ = run(fmu, s, 0.0, 10)
+    s, t = running(fmu, 10)
     before = fmu.snapshot(s)
     expect_error(fmu, s, lambda: s.doStep(t + 0.5 * fmu.dt, fmu.dt), "currentCommunicationPoint")
     expect_error(fmu, s, lambda: s.doStep(t, 0.0), "communicationStepSize")
     expect_error(fmu, s, lambda: s.doStep(t, -fmu.dt), "communicationStepSize")
     assert fmu.snapshot(s) == before
     s.doStep(t, fmu.dt)
-    with_fresh_instance_after_reset(fmu, s)
-    s.terminate()
-    s.freeInstance()
+    recovers_and_frees(fmu, s)
 
 
 def test_unknown_references_null_pointers_and_nvr(fmu):
@@ -252,9 +254,7 @@ def test_unknown_references_null_pointers_and_nvr(fmu):
     expect_error(fmu, s, lambda: s.fmi2GetReal(s.component, vrs, 1 << 24, out), "nvr")
     assert s.fmi2GetReal(s.component, None, 0, None) == fmi2OK
     expect_error(fmu, s, lambda: s.fmi2SetString(s.component, None, 1, None), "NULL")
-    with_fresh_instance_after_reset(fmu, s)
-    s.terminate()
-    s.freeInstance()
+    recovers_and_frees(fmu, s)
 
 
 def test_null_component_is_an_error_without_crash(fmu):

@@ -32,14 +32,35 @@ def goal_error(plan, res):
     return float(np.linalg.norm(com - np.array([xy[0], xy[1], z])))
 
 
+def _every_cycle(res, vertices, mu, lands):
+    """The entries both summaries have: the checks of every cycle (NaN, the ZMP and CoPs of
+    the measured wrenches in their polygons, friction, slips, QP failures) and the landing
+    heights; ``cycles_ok``: those checks all passed. Returns (entries, ZMP check)."""
+    z = analysis.zmp_check(res, vertices)
+    friction, _ = analysis.friction_excess(res, mu)
+    nan = analysis.nan_columns(res)
+    qp_failures = int(np.sum(res.gen("qpStatus") >= 2))
+    entries = {
+        "nan_columns": nan,
+        "zmp_max_outside": z.max_outside,
+        "cop_max_outside": z.max_cop_outside,
+        "generated_zmp_max_outside": z.max_generated_outside,
+        "friction_excess": friction,
+        "slips": int(res.plant("slips")[-1]),
+        "qp_failures": qp_failures,
+        "landing_heights": [x.position[2] for x in lands],
+        "cycles_ok": (not nan and z.max_outside <= ZMP_TOLERANCE and z.max_cop_outside <= ZMP_TOLERANCE
+                      and friction <= 1e-9 and qp_failures == 0),
+    }
+    return entries, z
+
+
 def summarize(plan, res, mu=0.7):
     lands = analysis.landings(res, plan)
     planned = plan.landings()
     made = sum(1 for x in lands if x.touching and x.detected)
     shifts = analysis.timing_shifts(res, plan)
-    z = analysis.zmp_check(res, plan.vertices)
-    friction, _ = analysis.friction_excess(res, mu)
-    nan = analysis.nan_columns(res)
+    cycles, z = _every_cycle(res, plan.vertices, mu, lands)
     s = {
         "contacts_planned": len(planned),
         "contacts_made": made,
@@ -49,16 +70,9 @@ def summarize(plan, res, mu=0.7):
         "max_abs_shift": max((abs(sh) for _, _, sh in shifts), default=0.0),
         "total_shift": float(res.gen("timingShift")[-1]),
         "goal_error": goal_error(plan, res),
-        "nan_columns": nan,
-        "zmp_max_outside": z.max_outside,
-        "cop_max_outside": z.max_cop_outside,
-        "generated_zmp_max_outside": z.max_generated_outside,
+        **cycles,
         "feasible_vs_generated_zmp": z.max_feasible_vs_generated,
         "generated_vs_planned_zmp": z.max_generated_vs_planned,
-        "friction_excess": friction,
-        "slips": int(res.plant("slips")[-1]),
-        "qp_failures": int(np.sum(res.gen("qpStatus") >= 2)),
-        "landing_heights": [x.position[2] for x in lands],
     }
     s["success"] = (
         s["contacts_made"] == s["contacts_planned"]
@@ -66,11 +80,7 @@ def summarize(plan, res, mu=0.7):
         and s["final_phase_reached"]
         and s["max_abs_shift"] <= MARGIN + 1e-9
         and s["goal_error"] < GOAL_TOLERANCE
-        and not nan
-        and z.max_outside <= ZMP_TOLERANCE
-        and z.max_cop_outside <= ZMP_TOLERANCE
-        and friction <= 1e-9
-        and s["qp_failures"] == 0
+        and s["cycles_ok"]
         and math.isfinite(s["goal_error"])
     )
     return s
@@ -87,9 +97,7 @@ def summarize_command(sc, res, plan_vertices, mu=0.7):
     script = sc.notes["script"]
     lands = analysis.command_landings(res)
     singles = analysis.single_supports(res)
-    z = analysis.zmp_check(res, plan_vertices)
-    friction, _ = analysis.friction_excess(res, mu)
-    nan = analysis.nan_columns(res)
+    cycles, _ = _every_cycle(res, plan_vertices, mu, lands)
     gx, gy, gyaw = script.base_pose(sc.notes["t2"])
     com = np.array([res.plant(f"com.{a}")[-1] for a in "xy"])
     vel = np.array([res.gen(f"comVel.{a}")[-1] for a in "xy"])
@@ -104,14 +112,7 @@ def summarize_command(sc, res, plan_vertices, mu=0.7):
         "goal_error": float(np.hypot(com[0] - gx, com[1] - gy)),
         "final_speed": float(np.hypot(*vel)),
         "yaw_error": float(res.gen("base.yaw")[-1] - gyaw),
-        "nan_columns": nan,
-        "zmp_max_outside": z.max_outside,
-        "cop_max_outside": z.max_cop_outside,
-        "generated_zmp_max_outside": z.max_generated_outside,
-        "friction_excess": friction,
-        "slips": int(res.plant("slips")[-1]),
-        "qp_failures": int(np.sum(res.gen("qpStatus") >= 2)),
-        "landing_heights": [x.position[2] for x in lands],
+        **cycles,
         "turned": max(abs(x.yaw) for x in lands) if lands else 0.0,
     }
     s["success"] = (
@@ -121,10 +122,6 @@ def summarize_command(sc, res, plan_vertices, mu=0.7):
         and s["max_abs_shift"] <= MARGIN + 1e-9
         and s["goal_error"] < GOAL_TOLERANCE
         and abs(s["yaw_error"]) < 1e-6
-        and not nan
-        and z.max_outside <= ZMP_TOLERANCE
-        and z.max_cop_outside <= ZMP_TOLERANCE
-        and friction <= 1e-9
-        and s["qp_failures"] == 0
+        and s["cycles_ok"]
     )
     return s

@@ -18,3 +18,20 @@ def exit_now(code=0):
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(int(code))
+
+
+# pytest hooks for a test directory whose tests load pythonfmu FMUs: its conftest.py
+# imports both (``from mcc_cosim.exit import pytest_sessionfinish, pytest_unconfigure``).
+# pytest has printed its summary by unconfigure time: the process leaves there with
+# pytest's exit status, skipping the C exit handlers. Such a directory needs a pytest run
+# of its own (this ends the process).
+_SESSION = {}
+
+
+def pytest_sessionfinish(session, exitstatus):
+    _SESSION["status"] = int(exitstatus)
+
+
+def pytest_unconfigure(config):
+    if "status" in _SESSION:
+        exit_now(_SESSION["status"])

@@ -10,10 +10,8 @@ before it).
 
 import time as _time
 
-import numpy as np
-
 from . import connections as _conn
-from .master_fmpy import recorded_outputs
+from .exchange import recorded_outputs
 from .model import Fmu
 from .paths import GENERATOR, PLANT, generator_fmu, plant_fmu
 from .results import Result
@@ -64,29 +62,21 @@ class _Recorder:
     def read(self, t):
         row = {}
         for (inst, kind), vrs in self.vrs.items():
+            out = row.setdefault(inst, {})
             if not vrs:
-                row[(inst, kind)] = []
+                out[kind] = []
                 continue
             s = self.slaves[inst]
             if kind == "Real":
-                row[(inst, kind)] = list(self.obs.last_real_values(s, vrs))
+                out[kind] = list(self.obs.last_real_values(s, vrs))
             elif kind == "Integer":
-                row[(inst, kind)] = list(self.obs.last_integer_values(s, vrs))
+                out[kind] = list(self.obs.last_integer_values(s, vrs))
             else:
-                row[(inst, kind)] = [bool(v) for v in self.obs.last_boolean_values(s, vrs)]
+                out[kind] = [bool(v) for v in self.obs.last_boolean_values(s, vrs)]
         self.rows.append((t, row))
 
     def result(self):
-        cols = {"time": np.array([r[0] for r in self.rows])}
-        for inst in (GENERATOR, PLANT):
-            for kind in ("Real", "Integer", "Boolean"):
-                names = self.names[(inst, kind)]
-                if not names:
-                    continue
-                data = np.array([r[1][(inst, kind)] for r in self.rows], dtype=float)
-                for j, n in enumerate(names):
-                    cols[f"{inst}.{n}"] = data[:, j]
-        return Result(cols)
+        return Result.from_rows(self.rows, self.names, (GENERATOR, PLANT))
 
 
 def _set_initial(execution, slave, fmu, name, value):
@@ -106,27 +96,49 @@ def _set_initial(execution, slave, fmu, name, value):
         raise RuntimeError(f"libcosim refused the initial value {name} = {value!r}")
 
 
-def _run_steps(execution, recorder, start_ns, step_ns, n_steps):
+def _run(execution, slaves, fmus, step, n_steps, master, t0):
+    """Run ``n_steps`` steps of ``step`` s from 0, every output recorded; the result with
+    the wall times (``t0``: when the set-up began)."""
+    recorder = _Recorder(execution, slaves, fmus)
+    step_ns = to_ns(step)
+    t1 = _time.perf_counter()
     # libcosim initializes the system in its first step() call, so the observer holds no
-    # values at the start time: rows begin at start + h.
+    # values at the start time: rows begin at h.
     for k in range(n_steps):
         if not execution.step():
-            raise RuntimeError(f"libcosim step {k} (t = {(start_ns + k * step_ns) / NS} s) failed")
-        recorder.read((start_ns + (k + 1) * step_ns) / NS)
+            raise RuntimeError(f"libcosim step {k} (t = {k * step_ns / NS} s) failed")
+        recorder.read((k + 1) * step_ns / NS)
+    t2 = _time.perf_counter()
+    result = recorder.result()
+    result.meta.update(master=master, step=step, stop=n_steps * step, wall_loop=t2 - t1, wall_total=t2 - t0)
+    return result
+
+
+def _simulate(fmus, build, step, stop, master):
+    """Run the execution ``build(step_ns)`` makes, (execution, {instance: slave index}), to
+    ``stop``, every output of ``fmus`` recorded; the unzipped ``fmus`` are removed after."""
+    n_steps = round(stop / step)
+    try:
+        t0 = _time.perf_counter()
+        ex, slaves = build(to_ns(step))
+        result = _run(ex, slaves, fmus, step, n_steps, master, t0)
+        del ex
+        return result
+    finally:
+        for f in fmus.values():
+            f.cleanup()
 
 
 def simulate(stop, generator_params=None, plant_params=None, step=0.005, connections=None,
              generator_path=None, plant_path=None):
     """The coupled system built with libcosim's API; returns a :class:`results.Result`."""
     _need_libcosim()
-    step_ns = to_ns(step)
-    n_steps = round(stop / step)
     paths = {GENERATOR: str(generator_path or generator_fmu()), PLANT: str(plant_path or plant_fmu())}
     fmus = {k: Fmu(p) for k, p in paths.items()}
-    try:
+
+    def build(step_ns):
         conns = list(connections or _conn.table())
         _conn.check(conns, fmus)
-        t0 = _time.perf_counter()
         ex = CosimExecution.from_step_size(step_size=step_ns)
         slaves = {}
         for inst in (GENERATOR, PLANT):
@@ -144,29 +156,19 @@ def simulate(stop, generator_params=None, plant_params=None, step=0.005, connect
                                      slaves[c.target], fmus[c.target].var(c.target_var).valueReference)
             if status != 0:
                 raise RuntimeError(f"libcosim refused the connection {c}")
-        rec = _Recorder(ex, slaves, fmus)
-        t1 = _time.perf_counter()
-        _run_steps(ex, rec, 0, step_ns, n_steps)
-        t2 = _time.perf_counter()
-        result = rec.result()
-        result.meta.update(master="libcosim", step=step, stop=n_steps * step, wall_loop=t2 - t1,
-                           wall_total=t2 - t0)
-        del ex
-        return result
-    finally:
-        for f in fmus.values():
-            f.cleanup()
+        return ex, slaves
+
+    return _simulate(fmus, build, step, stop, "libcosim")
 
 
 def simulate_ssp(ssp_path, stop, step=0.005):
     """Run an SSP file with libcosim (``CosimExecution.from_ssp_file``)."""
     _need_libcosim()
     from .ssp import read_components
-    step_ns = to_ns(step)
-    n_steps = round(stop / step)
+
     components = read_components(ssp_path)  # instance -> Fmu (extracted from the .ssp)
-    try:
-        t0 = _time.perf_counter()
+
+    def build(step_ns):
         ex = CosimExecution.from_ssp_file(str(ssp_path), step_ns)
         slaves = {}
         for inst in components:
@@ -174,15 +176,6 @@ def simulate_ssp(ssp_path, stop, step=0.005):
             if idx is None:
                 raise RuntimeError(f"{ssp_path}: libcosim has no instance named {inst!r}")
             slaves[inst] = idx
-        rec = _Recorder(ex, slaves, components)
-        t1 = _time.perf_counter()
-        _run_steps(ex, rec, 0, step_ns, n_steps)
-        t2 = _time.perf_counter()
-        result = rec.result()
-        result.meta.update(master="libcosim-ssp", step=step, stop=n_steps * step, wall_loop=t2 - t1,
-                           wall_total=t2 - t0)
-        del ex
-        return result
-    finally:
-        for f in components.values():
-            f.cleanup()
+        return ex, slaves
+
+    return _simulate(components, build, step, stop, "libcosim-ssp")

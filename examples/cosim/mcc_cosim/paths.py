@@ -45,3 +45,8 @@ def generator_fmu():
 
 def plant_fmu():
     return require(PLANT_FMU, "python examples/plant/build_plant.py")
+
+
+# The plant FMU's modules (mcc_cosim.pythonfmu_build.build): the slave module, then the
+# modules it carries in its resources.
+PLANT_MODULES = ("robot_plant",)

@@ -7,7 +7,6 @@ from dataclasses import dataclass, field
 from .paths import DEFAULT_PLAN, default_plan_bytes
 
 
-
 def _fmi_name(limb):
     """The FMU's name of a limb: its plan name in camelCase (`left_foot` -> `leftFoot`)."""
     first, *rest = limb.split("_")

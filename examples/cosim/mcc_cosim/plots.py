@@ -6,12 +6,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Polygon  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Polygon
 
-from . import analysis  # noqa: E402
-from .plan import FMI, LIMBS  # noqa: E402
+from . import analysis
+from .plan import FMI, LIMBS
 
 COLORS = {"left_foot": "tab:blue", "right_foot": "tab:red", "left_hand": "tab:cyan", "right_hand": "tab:pink"}
 

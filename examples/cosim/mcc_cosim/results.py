@@ -52,6 +52,22 @@ class Result:
                 w.writerow([_fmt(v) for v in row])
 
     @classmethod
+    def from_rows(cls, rows, names, instances):
+        """A master's rows [(time, {instance: {type: values}})] as columns: ``time``, then
+        per instance (in the order of ``instances``) its ``names[(instance, type)]`` by
+        type, Real, Integer, Boolean."""
+        cols = {"time": np.array([r[0] for r in rows])}
+        for inst in instances:
+            for kind in ("Real", "Integer", "Boolean"):
+                names_ = names[(inst, kind)]
+                if not names_:
+                    continue
+                data = np.array([r[1][inst][kind] for r in rows], dtype=float)
+                for j, var in enumerate(names_):
+                    cols[f"{inst}.{var}"] = data[:, j]
+        return cls(cols)
+
+    @classmethod
     def read_csv(cls, path, meta=None):
         with open(path, newline="") as f:
             r = csv.reader(f)

@@ -6,12 +6,3 @@ inputs), ``experiments`` (experiments 1-4 as data and their numbers), ``sweep`` 
 sweeps as dask.distributed tasks, Parquet), ``plots``. Builds on ``mcc_cosim`` (the
 kinematic plant's package in examples/cosim) for FMU instances, plans and results.
 """
-
-import sys as _sys
-from pathlib import Path as _Path
-
-# mcc_cosim lives in examples/cosim; make it importable wherever mj_cosim is imported from
-# (tests, the main job, dask workers).
-_COSIM = str(_Path(__file__).resolve().parents[2] / "cosim")
-if _COSIM not in _sys.path:
-    _sys.path.insert(0, _COSIM)

@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+
 from mcc_cosim import analysis, evaluate
 from mcc_cosim import plan as _plan
 from mcc_cosim import scenarios as kin

@@ -20,10 +20,10 @@ import os
 import time as _time
 
 import numpy as np
-from mcc_cosim.master_fmpy import recorded_outputs
+
+from mcc_cosim.exchange import Exchange
 from mcc_cosim.model import Fmu, FmuError, Instance
 from mcc_cosim.paths import GENERATOR, PLANT
-from mcc_cosim.results import Result
 
 from . import connections as _conn
 from .paths import generator_fmu, plant_fmu
@@ -77,27 +77,12 @@ class Master:
         cpu0 = _time.process_time()
         stamps = []
         try:
-            for name, i in inst.items():
-                i.setup(0.0, n_steps * h)
-                for var, value in self.params[name].items():
-                    i.set(var, value)
-            for i in inst.values():
-                i.enter_init()
-            self._blocks(inst)
-            values = {GENERATOR: self._read(GENERATOR)}
-            self._write(PLANT, values)
-            values[PLANT] = self._read(PLANT)
-            self._write(GENERATOR, values)
-            for i in inst.values():
-                i.exit_init()
-            values = {name: self._read(name) for name in inst}
+            ex, values = Exchange.initialize(inst, self.params, self.connections, 0.0, n_steps * h)
             rows.append((0.0, values))
-            self._write(GENERATOR, values)
-            self._write(PLANT, values)
             t_loop0 = _time.perf_counter()
             cpu0 = _time.process_time()
             stamps = [t_loop0]
-            fallen_idx = self.rec_names[(PLANT, "Boolean")].index("fallen")
+            fallen_idx = ex.rec_names[(PLANT, "Boolean")].index("fallen")
             clock = _time.perf_counter
             for k in range(n_steps):
                 t = k * h
@@ -105,14 +90,13 @@ class Master:
                     ev(self, k, t)
                 gen.do_step(t, h)
                 plant.do_step(t, h)
-                values = {GENERATOR: self._read(GENERATOR), PLANT: self._read(PLANT)}
+                values = ex.read_all()
                 rows.append(((k + 1) * h, values))
                 if fell_at is None and values[PLANT]["Boolean"][fallen_idx]:
                     fell_at = (k + 1) * h
                 if fell_at is not None and (k + 1) * h >= fell_at + self.after_fall - 1e-9:
                     break
-                self._write(GENERATOR, values)
-                self._write(PLANT, values)
+                ex.write_all(values)
                 stamps.append(clock())
         except FmuError as e:
             error = str(e)
@@ -122,7 +106,7 @@ class Master:
             i.close()
         if not rows:
             raise FmuError(error or "no result")
-        result = self._result(rows)
+        result = ex.result(rows)
         sim = rows[-1][0]
         result.meta.update(master="mj_cosim", step=h, stop=stop, simulated=sim, error=error, fell_at=fell_at,
                            wall_loop=t_end - t_loop0, wall_total=t_end - t_wall0, cpu_loop=cpu_loop,
@@ -130,44 +114,6 @@ class Master:
                            step_wall=np.diff(np.array(stamps)) if len(stamps) > 1 else np.zeros(0),
                            params={k: dict(v) for k, v in self.params.items()})
         return result
-
-    # ---- transfers ------------------------------------------------------------------------
-    def _blocks(self, inst):
-        self.rec_names = {}
-        self.rec_blocks = {}
-        for name, fmu in self.fmus.items():
-            for kind, names in recorded_outputs(fmu).items():
-                self.rec_names[(name, kind)] = names
-                self.rec_blocks[(name, kind)] = inst[name].block(names, kind)
-        self.targets = {}
-        for c in self.connections:
-            key = (c.target, c.type)
-            src = self.rec_names[(c.source, c.type)]
-            self.targets.setdefault(key, []).append(((c.source, c.type), src.index(c.source_var), c.target_var))
-        self.target_blocks = {key: inst[key[0]].block([t[2] for t in items], key[1])
-                              for key, items in self.targets.items()}
-
-    def _read(self, name):
-        return {kind: self.rec_blocks[(name, kind)].get() for kind in ("Real", "Integer", "Boolean")}
-
-    def _write(self, name, values):
-        for kind in ("Real", "Integer", "Boolean"):
-            key = (name, kind)
-            if key in self.targets:
-                out = [values[src[0]][src[1]][i] for src, i, _ in self.targets[key]]
-                self.target_blocks[key].set(out)
-
-    def _result(self, rows):
-        cols = {"time": np.array([r[0] for r in rows])}
-        for name in (GENERATOR, PLANT):
-            for kind in ("Real", "Integer", "Boolean"):
-                names = self.rec_names[(name, kind)]
-                if not names:
-                    continue
-                data = np.array([r[1][name][kind] for r in rows], dtype=float)
-                for j, var in enumerate(names):
-                    cols[f"{name}.{var}"] = data[:, j]
-        return Result(cols)
 
 
 def simulate(stop, generator_params=None, plant_params=None, **kwargs):

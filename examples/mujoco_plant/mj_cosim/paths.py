@@ -13,6 +13,9 @@ CONNECTIONS_CSV = REPO / "examples" / "mujoco_plant" / "connections.csv"
 OUT_DIR = Path(os.environ.get("MUJOCO_OUT", TARGET / "mujoco"))
 PLOTS_DIR = REPO / "docs" / "plots"
 BUILD = "python examples/mujoco_plant/build_mujoco_plant.py"
+# The plant FMU's modules (mcc_cosim.pythonfmu_build.build): the slave module, then the
+# modules it carries in its resources (its model and control; the kinematic plant's terrain).
+PLANT_MODULES = ("mujoco_plant", "mjplant_robot", "robot_plant")
 
 
 def plant_fmu():

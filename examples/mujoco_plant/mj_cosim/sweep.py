@@ -5,7 +5,7 @@
     python -m mj_cosim.sweep push --impulses 10,20,30 --out T.parquet
     ... [--scheduler tcp://HOST:PORT] [--workers N] [--retry-failed] [--limit N]
 
-(run from ``examples/mujoco_plant``, or with it on PYTHONPATH.) Without ``--scheduler`` a
+(with the harness installed: ``pip install -e 'examples[mujoco]'``.) Without ``--scheduler`` a
 ``LocalCluster`` of ``--workers`` processes (one thread each) runs on this machine; with
 it the same tasks go to an existing Dask cluster, whose workers need the same Python
 packages (``examples/mujoco_plant/requirements.txt`` and the cosim ones): the FMU files
