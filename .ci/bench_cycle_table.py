@@ -37,6 +37,7 @@ for bj in glob.glob(os.path.join(crit, "cycle_*", "*", "new", "benchmark.json"))
 if not any(res.values()):
     sys.exit(f"no criterion results under {crit}/cycle_*: run `cargo bench --bench cycle` first")
 
+
 def us(ns):
     v = ns / 1000.0
     if v >= 1000:
@@ -47,8 +48,10 @@ def us(ns):
         return f"{v:.1f}"
     return f"{v:.2f}"
 
+
 def get(m, f):
     return res[m].get(f, (None,))[0]
+
 
 skipped = []  # log lines of the MPC probe
 skipped_f = {}  # F -> seconds of the probe cycle
@@ -67,23 +70,26 @@ except OSError:
     pass
 
 out = []
-out.append(f"Measured {os.environ['BENCH_DATE']} on {os.environ['BENCH_CPU'] or 'unknown CPU'} "
-           f"({os.environ['BENCH_NPROC']} cores), {os.environ['BENCH_RUSTC']}, release build; "
-           f"load average before the run: {os.environ['BENCH_LOAD']}; busy cores during the run "
-           f"(build included): {os.environ['BENCH_BUSY']}, of which the benchmark keeps one busy.")
+out.append(
+    f"Measured {os.environ['BENCH_DATE']} on {os.environ['BENCH_CPU'] or 'unknown CPU'} "
+    f"({os.environ['BENCH_NPROC']} cores), {os.environ['BENCH_RUSTC']}, release build; "
+    f"load average before the run: {os.environ['BENCH_LOAD']}; busy cores during the run "
+    f"(build included): {os.environ['BENCH_BUSY']}, of which the benchmark keeps one busy."
+)
 try:
     busy = float(os.environ["BENCH_BUSY"].split()[0])
 except (ValueError, IndexError):
     busy = None
 if busy is not None and busy > 1.2:
     out.append("")
-    out.append(f"**Warning: other jobs ran during this run ({busy:.2f} busy cores); on this 2-core machine "
-               "that can slow every column, the MPC most. Rerun `.ci/bench` on an idle machine.**")
+    out.append(
+        f"**Warning: other jobs ran during this run ({busy:.2f} busy cores); on this 2-core machine "
+        "that can slow every column, the MPC most. Rerun `.ci/bench` on an idle machine.**"
+    )
     out.append("")
 out.append("Regenerate with `.ci/bench` (runs `cargo bench --bench cycle` and rewrites this table).")
 out.append("")
-out.append("Time per control cycle in µs (criterion median over the samples; both horizontal axes in every "
-           "column):")
+out.append("Time per control cycle in µs (criterion median over the samples; both horizontal axes in every column):")
 out.append("")
 out.append("| F | " + " | ".join(f"`{m}`" for m in methods) + " |")
 out.append("|---:|" + "---:|" * len(methods))
@@ -114,10 +120,12 @@ for a, b in [(640, 320), (1280, 640), (320, 160)]:
     out.append(f"| time({a}) / time({b}) | " + " | ".join(cells) + " |")
 out.append("")
 
+
 def check(name, value, ok, fmt):
     if value is None:
         return f"| {name} | not measured | – |"
     return f"| {name} | {fmt(value)} | {'met' if ok(value) else '**missed**'} |"
+
 
 g320, g640 = get("generator", 320), get("generator", 640)
 m320 = get("mpc_clarabel", 320)
@@ -128,18 +136,24 @@ out.append(check("`generator` at F = 320 ≤ 6 µs", g320, lambda v: v <= 6000.0
 r = None if g320 is None or g640 is None else g640 / g320
 out.append(check("`generator` time(640) / time(320) ≤ 2.2", r, lambda v: v <= 2.2, lambda v: f"{v:.2f}"))
 r = None if g320 is None or m320 is None else m320 / g320
-out.append(check("`mpc_clarabel`(320) / `generator`(320) ≥ 50", r, lambda v: v >= 50.0, lambda v: f"{v:,.0f}×".replace(",", " ")))
+out.append(
+    check(
+        "`mpc_clarabel`(320) / `generator`(320) ≥ 50", r, lambda v: v >= 50.0, lambda v: f"{v:,.0f}×".replace(",", " ")
+    )
+)
 r = None if l320 is None or p320 is None else p320 / l320
 out.append(check("`product_form`(320) / `long_term`(320) (ours faster)", r, lambda v: v > 1.0, lambda v: f"{v:.2f}×"))
 if qp_share:
     out.append("")
-    out.append("Share of the bundled walk's cycles in which `generator` ran the feasible-ZMP QP: "
-               + ", ".join(f"F = {f}: {qp_share[f]} %" for f in sorted(qp_share)) + ".")
+    out.append(
+        "Share of the bundled walk's cycles in which `generator` ran the feasible-ZMP QP: "
+        + ", ".join(f"F = {f}: {qp_share[f]} %" for f in sorted(qp_share))
+        + "."
+    )
 if skipped:
     out.append("")
     for s in skipped:
-        out.append(f"Skipped: `{s}` (one MPC cycle must take < 2 s to be benchmarked; "
-                   "F = 1280 is not attempted).")
+        out.append(f"Skipped: `{s}` (one MPC cycle must take < 2 s to be benchmarked; F = 1280 is not attempted).")
 
 table = "\n".join(out)
 print()

@@ -127,12 +127,12 @@ def main():
         "drop to pass under a bar at 1.6 m) and up again. 5 steps + a closing step.",
     )
     plan_a = [
-        ("right_foot", 0.8),   # keep 0.8 m until here
+        ("right_foot", 0.8),  # keep 0.8 m until here
         ("left_foot", None),
-        ("right_foot", 0.6),   # waist lowered by 0.2 m
-        ("left_foot", 0.6),    # stay low under the bar
+        ("right_foot", 0.6),  # waist lowered by 0.2 m
+        ("left_foot", 0.6),  # stay low under the bar
         ("right_foot", None),
-        ("left_foot", 0.8),    # closing step: feet side by side, CoM back up
+        ("left_foot", 0.8),  # closing step: feet side by side, CoM back up
     ]
     x = 0.0
     for k, (swing, z) in enumerate(plan_a):

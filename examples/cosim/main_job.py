@@ -39,8 +39,13 @@ def rust_run(exe, sc, out):
     if p.returncode != 0:
         raise SystemExit(f"main_job: the Rust master failed:\n{p.stderr}")
     m = re.search(r"loop ([0-9.]+) s \(([0-9.]+) us/step\).*total ([0-9.]+) s", p.stdout)
-    return {"loop": float(m.group(1)), "us_per_step": float(m.group(2)), "total": float(m.group(3)),
-            "process": wall, "stdout": p.stdout}
+    return {
+        "loop": float(m.group(1)),
+        "us_per_step": float(m.group(2)),
+        "total": float(m.group(3)),
+        "process": wall,
+        "stdout": p.stdout,
+    }
 
 
 def fmt_shifts(shifts):
@@ -86,34 +91,59 @@ def main(argv=None):
     sim = sc2.stop
     best = min(r["loop"] for r in rust)
     say(f"== scenario 2: default plan on random 1 cm blocks (seed {args.seed}), {sim} s simulated, 5 ms steps")
-    say(f"contacts made: {s2['contacts_made']}/{s2['contacts_planned']}, missed: {s2['missed']}, "
-        f"final phase reached: {s2['final_phase_reached']}")
-    say(f"timing shifts: {fmt_shifts(s2['shifts'])}; max |shift| {s2['max_abs_shift']:.3f} s; "
-        f"total {s2['total_shift']:+.3f} s")
-    say(f"landing heights: {sum(1 for h in s2['landing_heights'] if h > 0.005)} on a block, "
-        f"{sum(1 for h in s2['landing_heights'] if h <= 0.005)} on the floor")
-    say("max ZMP error: ZMP of the measured wrenches outside the support polygon "
+    say(
+        f"contacts made: {s2['contacts_made']}/{s2['contacts_planned']}, missed: {s2['missed']}, "
+        f"final phase reached: {s2['final_phase_reached']}"
+    )
+    say(
+        f"timing shifts: {fmt_shifts(s2['shifts'])}; max |shift| {s2['max_abs_shift']:.3f} s; "
+        f"total {s2['total_shift']:+.3f} s"
+    )
+    say(
+        f"landing heights: {sum(1 for h in s2['landing_heights'] if h > 0.005)} on a block, "
+        f"{sum(1 for h in s2['landing_heights'] if h <= 0.005)} on the floor"
+    )
+    say(
+        "max ZMP error: ZMP of the measured wrenches outside the support polygon "
         f"{s2['zmp_max_outside'] * 1e3:.3f} mm; "
         f"limb CoP outside its polygon {s2['cop_max_outside'] * 1e3:.3f} mm; generated ZMP outside "
         f"{s2['generated_zmp_max_outside'] * 1e3:.3f} mm; |generated - planned ZMP| max "
         f"{s2['generated_vs_planned_zmp'] * 1e3:.1f} mm; |measured-wrench - generated ZMP| max "
-        f"{s2['feasible_vs_generated_zmp'] * 1e3:.1f} mm")
-    say(f"final CoM to goal: {s2['goal_error'] * 1e3:.1f} mm; friction pyramids (mu = {mu}): max excess "
+        f"{s2['feasible_vs_generated_zmp'] * 1e3:.1f} mm"
+    )
+    say(
+        f"final CoM to goal: {s2['goal_error'] * 1e3:.1f} mm; friction pyramids (mu = {mu}): max excess "
         f"{s2['friction_excess']:.3g} N; slips {s2['slips']}; QP failures {s2['qp_failures']}; "
-        f"NaN columns {len(s2['nan_columns'])}")
-    say(f"Rust master: loop {rust[0]['loop']:.3f} s ({rust[0]['us_per_step']:.1f} us/step) = "
+        f"NaN columns {len(s2['nan_columns'])}"
+    )
+    say(
+        f"Rust master: loop {rust[0]['loop']:.3f} s ({rust[0]['us_per_step']:.1f} us/step) = "
         f"{sim / rust[0]['loop']:.0f}x real time (best of 3: {sim / best:.0f}x); "
-        f"with unzip, Python start-up and CSV: {rust[0]['total']:.3f} s = {sim / rust[0]['total']:.0f}x")
-    say(f"fmpy loop: {res2.meta['wall_loop']:.3f} s = {sim / res2.meta['wall_loop']:.0f}x real time "
-        f"(with loading: {res2.meta['wall_total']:.3f} s = {sim / res2.meta['wall_total']:.0f}x)")
+        f"with unzip, Python start-up and CSV: {rust[0]['total']:.3f} s = {sim / rust[0]['total']:.0f}x"
+    )
+    say(
+        f"fmpy loop: {res2.meta['wall_loop']:.3f} s = {sim / res2.meta['wall_loop']:.0f}x real time "
+        f"(with loading: {res2.meta['wall_total']:.3f} s = {sim / res2.meta['wall_total']:.0f}x)"
+    )
     say(f"Rust master vs fmpy: max |difference| over all {len(res2.names())} columns = {diff:.3g}")
     say(f"success: {s2['success']}")
-    plots.fig8(res2, plot_dir / "scenario2_fig8_com_zmp.png",
-               f"Scenario 2: CoM / ZMP, default plan on random 1 cm blocks (seed {args.seed})")
-    plots.fig10(res2, plan2, plot_dir / "scenario2_fig10_heights.png",
-                "Scenario 2: CoM height (waist lowered 0.2 m, then quadruped) and landing heights")
-    plots.fig11(res2, plan2, plot_dir / "scenario2_fig11_top_view.png",
-                "Scenario 2: top view of CoM / ZMP with the sole and finger polygons")
+    plots.fig8(
+        res2,
+        plot_dir / "scenario2_fig8_com_zmp.png",
+        f"Scenario 2: CoM / ZMP, default plan on random 1 cm blocks (seed {args.seed})",
+    )
+    plots.fig10(
+        res2,
+        plan2,
+        plot_dir / "scenario2_fig10_heights.png",
+        "Scenario 2: CoM height (waist lowered 0.2 m, then quadruped) and landing heights",
+    )
+    plots.fig11(
+        res2,
+        plan2,
+        plot_dir / "scenario2_fig11_top_view.png",
+        "Scenario 2: top view of CoM / ZMP with the sole and finger polygons",
+    )
 
     # ---- scenario 1 ------------------------------------------------------------------------
     sc1 = scenarios.timing()
@@ -124,65 +154,94 @@ def main(argv=None):
     sh = {j: x for j, _, x in analysis.timing_shifts(res1, plan1)}
     say()
     say("== scenario 1: biped walk, +2 cm under the first right step, -2 cm under the first left step")
-    say(f"early contact: single support {plan1.phases[1].duration:.2f} s -> {plan1.phases[1].duration + sh[1]:.3f} s "
+    say(
+        f"early contact: single support {plan1.phases[1].duration:.2f} s -> {plan1.phases[1].duration + sh[1]:.3f} s "
         f"({sh[1]:+.3f} s); late contact: {plan1.phases[3].duration:.2f} s -> "
-        f"{plan1.phases[3].duration + sh[3]:.3f} s ({sh[3]:+.3f} s)")
-    say(f"contacts made {s1['contacts_made']}/{s1['contacts_planned']}, ZMP outside "
-        f"{s1['zmp_max_outside'] * 1e3:.3f} mm, success {s1['success']}")
-    plots.fig8(res1, plot_dir / "scenario1_fig8_timing.png",
-               "Scenario 1: early (+2 cm) and late (-2 cm) contact: CoM / ZMP")
+        f"{plan1.phases[3].duration + sh[3]:.3f} s ({sh[3]:+.3f} s)"
+    )
+    say(
+        f"contacts made {s1['contacts_made']}/{s1['contacts_planned']}, ZMP outside "
+        f"{s1['zmp_max_outside'] * 1e3:.3f} mm, success {s1['success']}"
+    )
+    plots.fig8(
+        res1, plot_dir / "scenario1_fig8_timing.png", "Scenario 1: early (+2 cm) and late (-2 cm) contact: CoM / ZMP"
+    )
 
     # ---- scenario 3 --------------------------------------------------------------------------
     sc3 = scenarios.online()
-    res3 = master_fmpy.simulate(sc3.stop, sc3.gen_params(), sc3.plant_params, step=scenarios.STEP,
-                                events=sc3.events)
+    res3 = master_fmpy.simulate(sc3.stop, sc3.gen_params(), sc3.plant_params, step=scenarios.STEP, events=sc3.events)
     res3.write_csv(out / "scenario3_fmpy.csv")
     ch = sc3.notes["changes"]
     new_plan = plan_mod.parse(ch.new_plan_text)
     say()
-    say(f"== scenario 3: at t = {ch.t_modify} s next landing offset {ch.offset[:2]} m and next phase "
-        f"+{ch.duration_change} s; at t = {ch.t_swap} s a new plan ({len(new_plan.phases)} phases) through `plan`")
+    say(
+        f"== scenario 3: at t = {ch.t_modify} s next landing offset {ch.offset[:2]} m and next phase "
+        f"+{ch.duration_change} s; at t = {ch.t_swap} s a new plan ({len(new_plan.phases)} phases) through `plan`"
+    )
     s3 = evaluate.summarize(new_plan, _after(res3, ch.t_swap), mu)
-    say(f"new plan: contacts made {s3['contacts_made']}/{s3['contacts_planned']}, final CoM to goal "
-        f"{s3['goal_error'] * 1e3:.1f} mm, missed {s3['missed']}")
-    plots.fig8(res3, plot_dir / "scenario3_fig8_online.png",
-               "Scenario 3: landing offset + longer double support, then a new plan",
-               events=[(ch.t_modify, "modification.*"), (ch.t_swap, "plan swapped")])
-    plots.fig11(res3, sc3.plan(), plot_dir / "scenario3_fig11_top_view.png",
-                "Scenario 3: top view (old plan up to the swap, then the new plan)", t_to=ch.t_swap,
-                extra_contacts=[(x.limb, x.position[:2])
-                                for x in analysis.landings(res3, new_plan, t_from=ch.t_swap)])
+    say(
+        f"new plan: contacts made {s3['contacts_made']}/{s3['contacts_planned']}, final CoM to goal "
+        f"{s3['goal_error'] * 1e3:.1f} mm, missed {s3['missed']}"
+    )
+    plots.fig8(
+        res3,
+        plot_dir / "scenario3_fig8_online.png",
+        "Scenario 3: landing offset + longer double support, then a new plan",
+        events=[(ch.t_modify, "modification.*"), (ch.t_swap, "plan swapped")],
+    )
+    plots.fig11(
+        res3,
+        sc3.plan(),
+        plot_dir / "scenario3_fig11_top_view.png",
+        "Scenario 3: top view (old plan up to the swap, then the new plan)",
+        t_to=ch.t_swap,
+        extra_contacts=[(x.limb, x.position[:2]) for x in analysis.landings(res3, new_plan, t_from=ch.t_swap)],
+    )
 
     # ---- scenario 5 --------------------------------------------------------------------------
     sc5 = scenarios.scurve(args.seed)
-    res5 = master_fmpy.simulate(sc5.stop, sc5.gen_params(), sc5.plant_params, step=scenarios.STEP,
-                                events=sc5.events)
+    res5 = master_fmpy.simulate(sc5.stop, sc5.gen_params(), sc5.plant_params, step=scenarios.STEP, events=sc5.events)
     res5.write_csv(out / "scenario5_fmpy.csv")
     vertices = plan_mod.load().vertices
     s5 = evaluate.summarize_command(sc5, res5, vertices, mu)
     t1, t2 = sc5.notes["t1"], sc5.notes["t2"]
     gx, gy, gyaw = s5["goal"]
     say()
-    say(f"== scenario 5: S-curve by velocity commands on random 1 cm blocks (seed {args.seed}): "
+    say(
+        f"== scenario 5: S-curve by velocity commands on random 1 cm blocks (seed {args.seed}): "
         f"{scenarios.S_SPEED} m/s turning left at {scenarios.S_YAW_RATE} rad/s, right from t = {t1} s, "
-        f"stop at t = {t2} s")
-    say(f"landings {s5['contacts_made']}/{s5['landings']} made, missed {s5['missed']}; single supports "
+        f"stop at t = {t2} s"
+    )
+    say(
+        f"landings {s5['contacts_made']}/{s5['landings']} made, missed {s5['missed']}; single supports "
         f"{min(s5['single_supports']):.3f}..{max(s5['single_supports']):.3f} s (nominal 0.9 s); "
         f"landing heights: {sum(1 for h in s5['landing_heights'] if h > 0.005)} on a block, "
         f"{sum(1 for h in s5['landing_heights'] if h <= 0.005)} on the floor; feet turned up to "
-        f"{math.degrees(s5['turned']):.0f} deg")
-    say(f"stop pose (commands integrated) ({gx:.3f}, {gy:.3f}) m, yaw {gyaw:.3f} rad: final CoM "
-        f"{s5['goal_error'] * 1e3:.3f} mm from it, base yaw error {s5['yaw_error']:.2e} rad")
-    say(f"ZMP of the measured wrenches outside the turned support polygon {s5['zmp_max_outside'] * 1e3:.3f} mm, "
+        f"{math.degrees(s5['turned']):.0f} deg"
+    )
+    say(
+        f"stop pose (commands integrated) ({gx:.3f}, {gy:.3f}) m, yaw {gyaw:.3f} rad: final CoM "
+        f"{s5['goal_error'] * 1e3:.3f} mm from it, base yaw error {s5['yaw_error']:.2e} rad"
+    )
+    say(
+        f"ZMP of the measured wrenches outside the turned support polygon {s5['zmp_max_outside'] * 1e3:.3f} mm, "
         f"limb CoP outside its polygon {s5['cop_max_outside'] * 1e3:.3f} mm; friction excess "
         f"{s5['friction_excess']:.3g} N; slips {s5['slips']}; QP failures {s5['qp_failures']}; "
-        f"success {s5['success']}")
-    plots.top_view_command(res5, vertices, plot_dir / "scenario5_scurve_top_view.png",
-                           "Scenario 5: S-curve by velocity commands on random 1 cm blocks (turned soles)",
-                           events=[(t1, "turn right"), (t2, "stop")])
-    plots.fig8(res5, plot_dir / "scenario5_fig8_com_zmp.png",
-               "Scenario 5: CoM / ZMP of the S-curve (world x, y)",
-               events=[(t1, "turn right"), (t2, "stop")])
+        f"success {s5['success']}"
+    )
+    plots.top_view_command(
+        res5,
+        vertices,
+        plot_dir / "scenario5_scurve_top_view.png",
+        "Scenario 5: S-curve by velocity commands on random 1 cm blocks (turned soles)",
+        events=[(t1, "turn right"), (t2, "stop")],
+    )
+    plots.fig8(
+        res5,
+        plot_dir / "scenario5_fig8_com_zmp.png",
+        "Scenario 5: CoM / ZMP of the S-curve (world x, y)",
+        events=[(t1, "turn right"), (t2, "stop")],
+    )
 
     # ---- scenario 4 --------------------------------------------------------------------------
     summaries = {}
@@ -199,11 +258,12 @@ def main(argv=None):
     say(f"== scenario 4: scenario 2 for {len(summaries)} seeds (Rust master, {sweep_wall:.1f} s with analysis)")
     say(f"success rate: {ok}/{len(summaries)}")
     say(f"timing shifts over {len(allshifts)} landings: {fmt_shifts(allshifts)}")
-    say(f"max |shift| {max(abs(x) for x in allshifts):.3f} s; total shift per run: min "
+    say(
+        f"max |shift| {max(abs(x) for x in allshifts):.3f} s; total shift per run: min "
         f"{min(s['total_shift'] for s in summaries.values()):+.3f} s, max "
-        f"{max(s['total_shift'] for s in summaries.values()):+.3f} s")
-    plots.sweep(summaries, plot_dir / "scenario4_sweep.png",
-                f"Scenario 4: 20 terrain seeds, {ok}/20 succeed")
+        f"{max(s['total_shift'] for s in summaries.values()):+.3f} s"
+    )
+    plots.sweep(summaries, plot_dir / "scenario4_sweep.png", f"Scenario 4: 20 terrain seeds, {ok}/20 succeed")
     summary.write_text("\n".join(lines) + "\n")
     say()
     say(f"CSV in {out}, plots in {plot_dir}, summary in {summary}")

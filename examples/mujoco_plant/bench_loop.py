@@ -45,15 +45,18 @@ def main(argv=None):
     dt = np.concatenate(steps) * 1e6
     h = sc.stop / len(steps[0]) * 1e6
     now = datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC")
-    print(f"Measured {now} on {cpu_name()} ({os.cpu_count()} cores), Python {platform.python_version()}, "
-          f"load average before {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, after "
-          f"{' '.join(f'{v:.2f}' for v in os.getloadavg())}; `python examples/mujoco_plant/bench_loop.py "
-          f"--runs {a.runs}`")
+    print(
+        f"Measured {now} on {cpu_name()} ({os.cpu_count()} cores), Python {platform.python_version()}, "
+        f"load average before {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, after "
+        f"{' '.join(f'{v:.2f}' for v in os.getloadavg())}; `python examples/mujoco_plant/bench_loop.py "
+        f"--runs {a.runs}`"
+    )
     print(f"| coupled loop, {a.runs} x {sc.stop:.0f} s, {len(dt)} steps of {h / 1000:.0f} ms | mean | p99 | max |")
     print("|---|---:|---:|---:|")
     print(f"| wall time per step [us] | {dt.mean():.0f} | {np.percentile(dt, 99):.0f} | {dt.max():.0f} |")
-    print(f"| real-time factor (wall) | {h / dt.mean():.1f}x | {h / np.percentile(dt, 99):.1f}x | "
-          f"{h / dt.max():.1f}x |")
+    print(
+        f"| real-time factor (wall) | {h / dt.mean():.1f}x | {h / np.percentile(dt, 99):.1f}x | {h / dt.max():.1f}x |"
+    )
     print(f"| real-time factor of a run, wall / CPU time | {np.mean(rtf_wall):.1f}x / {np.mean(rtf_cpu):.1f}x | | |")
     return 0
 

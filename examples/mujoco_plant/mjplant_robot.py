@@ -125,15 +125,32 @@ class Params:
     fallHeight: float = 0.3  # [m] fall criterion: CoM below this above the lowest terrain
 
     RANGES: ClassVar[dict[str, tuple[float, float]]] = {
-        "blockSize": (1e-3, 2.0), "blockHeight": (-0.1, 0.1), "blockFill": (0.0, 1.0),
-        "blocksStartX": (-10.0, 10.0), "friction": (0.05, 2.0), "timestep": (1e-4, 0.005),
-        "substeps": (1, 100), "legStiffness": (1e3, 1e7), "legDamping": (0.0, 1e5),
-        "legForceLimit": (100.0, 1e5), "ankleStiffness": (10.0, 1e6), "ankleDamping": (0.0, 1e4),
-        "ankleTorqueLimit": (1.0, 1e4), "forceDamping": (100.0, 1e7), "forceTimeConstant": (0.01, 100.0),
-        "ankleDampingControl": (1.0, 1e6), "ankleTimeConstant": (0.01, 100.0), "dcmGain": (0.0, 10.0),
-        "comGain": (0.0, 5.0), "pushForceX": (-5000.0, 5000.0), "pushForceY": (-5000.0, 5000.0),
-        "pushForceZ": (-5000.0, 5000.0), "pushStart": (0.0, 1e6), "pushDuration": (0.0, 10.0),
-        "tiltLimit": (1e-3, math.pi), "fallHeight": (0.0, 2.0),
+        "blockSize": (1e-3, 2.0),
+        "blockHeight": (-0.1, 0.1),
+        "blockFill": (0.0, 1.0),
+        "blocksStartX": (-10.0, 10.0),
+        "friction": (0.05, 2.0),
+        "timestep": (1e-4, 0.005),
+        "substeps": (1, 100),
+        "legStiffness": (1e3, 1e7),
+        "legDamping": (0.0, 1e5),
+        "legForceLimit": (100.0, 1e5),
+        "ankleStiffness": (10.0, 1e6),
+        "ankleDamping": (0.0, 1e4),
+        "ankleTorqueLimit": (1.0, 1e4),
+        "forceDamping": (100.0, 1e7),
+        "forceTimeConstant": (0.01, 100.0),
+        "ankleDampingControl": (1.0, 1e6),
+        "ankleTimeConstant": (0.01, 100.0),
+        "dcmGain": (0.0, 10.0),
+        "comGain": (0.0, 5.0),
+        "pushForceX": (-5000.0, 5000.0),
+        "pushForceY": (-5000.0, 5000.0),
+        "pushForceZ": (-5000.0, 5000.0),
+        "pushStart": (0.0, 1e6),
+        "pushDuration": (0.0, 10.0),
+        "tiltLimit": (1e-3, math.pi),
+        "fallHeight": (0.0, 2.0),
     }
 
     def validate(self):
@@ -172,8 +189,7 @@ def terrain_boxes(terrain):
         ys.update(k * s for k in range(math.ceil(-Y_HALF / s), math.floor(Y_HALF / s) + 1))
     xs = sorted(v for v in xs if X_MIN <= v <= X_MAX)
     ys = sorted(v for v in ys if -Y_HALF <= v <= Y_HALF)
-    heights = [[terrain.height(0.5 * (xa + xb), 0.5 * (ya + yb)) for xa, xb in pairwise(xs)]
-               for ya, yb in pairwise(ys)]
+    heights = [[terrain.height(0.5 * (xa + xb), 0.5 * (ya + yb)) for xa, xb in pairwise(xs)] for ya, yb in pairwise(ys)]
     base = min(0.0, min(min(row) for row in heights))
     boxes = []
     for j, row in enumerate(heights):
@@ -192,24 +208,26 @@ def terrain_boxes(terrain):
 def build_mjcf(p, torso_pos, limb_q):
     """MJCF text of the robot standing with its torso at ``torso_pos`` and slide
     displacements ``limb_q`` (4 x 3), on the terrain of the parameters ``p``."""
-    terrain = Terrain(int(p.terrain), str(p.steps), int(p.seed), p.blockSize, p.blockHeight,
-                      p.blockFill, p.blocksStartX)
+    terrain = Terrain(
+        int(p.terrain), str(p.steps), int(p.seed), p.blockSize, p.blockHeight, p.blockFill, p.blocksStartX
+    )
     base, boxes = terrain_boxes(terrain)
     mu = p.friction
     out = [
         '<mujoco model="MujocoPlant">',
         f'  <option timestep="{p.timestep!r}" integrator="implicitfast" cone="pyramidal"/>',
-        '  <default>',
+        "  <default>",
         f'    <geom friction="{mu!r} 0.005 0.0001" solref="0.002 1.5" solimp="0.95 0.99 0.001" condim="3"/>',
-        '  </default>',
-        '  <worldbody>',
+        "  </default>",
+        "  <worldbody>",
         f'    <geom name="floor" type="plane" pos="0 0 {base!r}" size="0 0 1" contype="1" conaffinity="0"/>',
     ]
     for n, (x0, x1, y0, y1, h) in enumerate(boxes):
         out.append(
             f'    <geom name="block{n}" type="box" pos="{0.5 * (x0 + x1)!r} {0.5 * (y0 + y1)!r} '
             f'{0.5 * (h + base)!r}" size="{0.5 * (x1 - x0)!r} {0.5 * (y1 - y0)!r} {0.5 * (h - base)!r}" '
-            'contype="1" conaffinity="0"/>')
+            'contype="1" conaffinity="0"/>'
+        )
     tx, ty, tz = (float(v) for v in torso_pos)
     out += [
         f'    <body name="torso" pos="{tx!r} {ty!r} {tz!r}">',
@@ -230,29 +248,41 @@ def build_mjcf(p, torso_pos, limb_q):
         for a, axis in zip("xyz", ("1 0 0", "0 1 0", "0 0 1"), strict=True):
             out.append(f'        <joint name="{limb}.s{a}" type="slide" axis="{axis}" pos="0 0 0"/>')
         if IS_FOOT[i]:
-            out.append(f'        <joint name="{limb}.pitch" type="hinge" axis="0 1 0" pos="0 0 {ANKLE_HEIGHT!r}" armature="{ANKLE_ARMATURE!r}"/>')
-            out.append(f'        <joint name="{limb}.roll" type="hinge" axis="1 0 0" pos="0 0 {ANKLE_HEIGHT!r}" armature="{ANKLE_ARMATURE!r}"/>')
+            out.append(
+                f'        <joint name="{limb}.pitch" type="hinge" axis="0 1 0" pos="0 0 {ANKLE_HEIGHT!r}" armature="{ANKLE_ARMATURE!r}"/>'
+            )
+            out.append(
+                f'        <joint name="{limb}.roll" type="hinge" axis="1 0 0" pos="0 0 {ANKLE_HEIGHT!r}" armature="{ANKLE_ARMATURE!r}"/>'
+            )
             fx, fy, fz = FOOT_HALF
-            out.append(f'        <geom name="{limb}Geom" type="box" size="{fx!r} {fy!r} {fz!r}" pos="0 0 {fz!r}" '
-                       f'mass="{FOOT_MASS!r}" contype="0" conaffinity="1"/>')
+            out.append(
+                f'        <geom name="{limb}Geom" type="box" size="{fx!r} {fy!r} {fz!r}" pos="0 0 {fz!r}" '
+                f'mass="{FOOT_MASS!r}" contype="0" conaffinity="1"/>'
+            )
         else:
-            out.append(f'        <geom name="{limb}Geom" type="sphere" size="{HAND_RADIUS!r}" '
-                       f'pos="0 0 {HAND_RADIUS!r}" mass="{HAND_MASS!r}" contype="0" conaffinity="1"/>')
-        out.append('      </body>')
-    out += ['    </body>', '  </worldbody>', '  <actuator>']
+            out.append(
+                f'        <geom name="{limb}Geom" type="sphere" size="{HAND_RADIUS!r}" '
+                f'pos="0 0 {HAND_RADIUS!r}" mass="{HAND_MASS!r}" contype="0" conaffinity="1"/>'
+            )
+        out.append("      </body>")
+    out += ["    </body>", "  </worldbody>", "  <actuator>"]
     kp, kv, fl = p.legStiffness, p.legDamping, p.legForceLimit
     # slides first (ctrl[0:12] in limb order x, y, z), then the ankles (ctrl[12:16])
     for limb in LIMBS:
         for a in "xyz":
-            out.append(f'    <position name="{limb}.s{a}" joint="{limb}.s{a}" kp="{kp!r}" kv="{kv!r}" '
-                       f'forcelimited="true" forcerange="{-fl!r} {fl!r}"/>')
+            out.append(
+                f'    <position name="{limb}.s{a}" joint="{limb}.s{a}" kp="{kp!r}" kv="{kv!r}" '
+                f'forcelimited="true" forcerange="{-fl!r} {fl!r}"/>'
+            )
     for i, limb in enumerate(LIMBS):
         if IS_FOOT[i]:
             for j in ("pitch", "roll"):
-                out.append(f'    <position name="{limb}.{j}" joint="{limb}.{j}" kp="{p.ankleStiffness!r}" '
-                           f'kv="{p.ankleDamping!r}" forcelimited="true" '
-                           f'forcerange="{-p.ankleTorqueLimit!r} {p.ankleTorqueLimit!r}"/>')
-    out += ['  </actuator>', '</mujoco>']
+                out.append(
+                    f'    <position name="{limb}.{j}" joint="{limb}.{j}" kp="{p.ankleStiffness!r}" '
+                    f'kv="{p.ankleDamping!r}" forcelimited="true" '
+                    f'forcerange="{-p.ankleTorqueLimit!r} {p.ankleTorqueLimit!r}"/>'
+                )
+    out += ["  </actuator>", "</mujoco>"]
     return "\n".join(out) + "\n", terrain, base
 
 
@@ -321,8 +351,9 @@ class Robot:
         # qpos / ctrl addresses: slides per limb, ankles per foot
         self.slide_q = np.array([[m.jnt_qposadr[m.joint(f"{limb}.s{a}").id] for a in "xyz"] for limb in LIMBS])
         self.slide_u = np.array([[m.actuator(f"{limb}.s{a}").id for a in "xyz"] for limb in LIMBS])
-        self.ankle_q = np.array([[m.jnt_qposadr[m.joint(f"{limb}.{j}").id] for j in ("pitch", "roll")]
-                                 for limb in LIMBS[:2]])
+        self.ankle_q = np.array(
+            [[m.jnt_qposadr[m.joint(f"{limb}.{j}").id] for j in ("pitch", "roll")] for limb in LIMBS[:2]]
+        )
         self.ankle_u = np.array([[m.actuator(f"{limb}.{j}").id for j in ("pitch", "roll")] for limb in LIMBS[:2]])
         self.kv_over_kp = p.legDamping / p.legStiffness
         assert list(self.slide_u.ravel()) == list(range(12)) and list(self.ankle_u.ravel()) == list(range(12, 16))
@@ -491,7 +522,7 @@ class Robot:
         # slips: a loaded limb whose frame moved over the step faster than 2 cm/s horizontally
         moved = self.pos[:, :2] - before[:, :2]
         speed2 = (moved[:, 0] ** 2 + moved[:, 1] ** 2) / (h * h)
-        self.slips += int(np.count_nonzero(self.touching & (self.force[:, 2] > 20.0) & (speed2 > 0.02 ** 2)))
+        self.slips += int(np.count_nonzero(self.touching & (self.force[:, 2] > 20.0) & (speed2 > 0.02**2)))
         if not np.all(np.isfinite(d.qpos)):
             raise FloatingPointError(f"MuJoCo state is not finite at t = {self.t:.3f} s")
 

@@ -80,9 +80,11 @@ class MujocoPlant(PlantSlave):
     """A legged robot in MuJoCo with position-controlled limbs and a stabilizer."""
 
     author = "multicontact-com examples"
-    description = ("Dynamics plant for MultiContactCoM: a 65 kg legged robot in MuJoCo, position-controlled "
-                   "limbs following the generator's references, a stabilizer, MuJoCo contacts on flat, "
-                   "step or random-block terrain.")
+    description = (
+        "Dynamics plant for MultiContactCoM: a 65 kg legged robot in MuJoCo, position-controlled "
+        "limbs following the generator's references, a stabilizer, MuJoCo contacts on flat, "
+        "step or random-block terrain."
+    )
     default_experiment = DefaultExperiment(start_time=0.0, step_size=0.005)
 
     def __init__(self, **kwargs):
@@ -107,16 +109,28 @@ class MujocoPlant(PlantSlave):
         fixed = Fmi2Variability.fixed
         for name in self._param_names:
             v = getattr(defaults, name)
-            kind = String if isinstance(v, str) else Boolean if isinstance(v, bool) else \
-                Integer if isinstance(v, int) else Real
+            kind = (
+                String
+                if isinstance(v, str)
+                else Boolean
+                if isinstance(v, bool)
+                else Integer
+                if isinstance(v, int)
+                else Real
+            )
             self.register_variable(kind(name, causality=par, variability=fixed, description=PARAM_DOC[name]))
         self._u_vrs = []
         k = 0
         for limb in LIMBS:
             for what in WHAT_IN:
                 for ax in AXES:
-                    self._u_vrs.append(self._register_in(f"{limb}.ref.{what}.{ax}", k, (
-                        f"Reference {what} of the {limb} (generator output {limb}.{what}.{ax}).")))
+                    self._u_vrs.append(
+                        self._register_in(
+                            f"{limb}.ref.{what}.{ax}",
+                            k,
+                            (f"Reference {what} of the {limb} (generator output {limb}.{what}.{ax})."),
+                        )
+                    )
                     k += 1
         for pre, gen in (("com.ref", "com"), ("comVel.ref", "comVel")):
             for ax in AXES:
@@ -126,27 +140,40 @@ class MujocoPlant(PlantSlave):
         self._y_vrs = []
         k = 0
         for limb in LIMBS:
-            for what, desc in (("position", "Measured position of the {limb} frame (world) [m]"),
-                               ("force", "Contact force on the {limb} (world frame) [N]"),
-                               ("moment", "Contact moment on the {limb} about its position (world frame) [N.m]")):
+            for what, desc in (
+                ("position", "Measured position of the {limb} frame (world) [m]"),
+                ("force", "Contact force on the {limb} (world frame) [N]"),
+                ("moment", "Contact moment on the {limb} about its position (world frame) [N.m]"),
+            ):
                 for ax in AXES:
-                    self._y_vrs.append(self._register_out(f"{limb}.{what}.{ax}", k, desc.format(limb=limb) + f", {ax}."))
+                    self._y_vrs.append(
+                        self._register_out(f"{limb}.{what}.{ax}", k, desc.format(limb=limb) + f", {ax}.")
+                    )
                     k += 1
         for name, desc in (("com", "Total CoM position [m]"), ("comVel", "Total CoM velocity [m/s]")):
             for ax in AXES:
                 self._y_vrs.append(self._register_out(f"{name}.{ax}", k, f"{desc}, {ax}."))
                 k += 1
-        for name, desc in (("torso.roll", "Torso roll [rad]"), ("torso.pitch", "Torso pitch [rad]"),
-                           ("torso.yaw", "Torso yaw [rad]"),
-                           ("torso.tilt", "Angle of the torso's z axis from the vertical [rad]"),
-                           ("fallTime", "Time of the fall [s] (NaN while standing)")):
+        for name, desc in (
+            ("torso.roll", "Torso roll [rad]"),
+            ("torso.pitch", "Torso pitch [rad]"),
+            ("torso.yaw", "Torso yaw [rad]"),
+            ("torso.tilt", "Angle of the torso's z axis from the vertical [rad]"),
+            ("fallTime", "Time of the fall [s] (NaN while standing)"),
+        ):
             self._y_vrs.append(self._register_out(name, k, desc + "."))
             k += 1
         self._t_vrs = self._register_touching()
-        var = Boolean("fallen", causality=Fmi2Causality.output, variability=Fmi2Variability.discrete,
-                      getter=lambda: self._fallen, description=(
-                          "The robot has fallen (latched): torso tilt > tiltLimit, CoM lower than fallHeight "
-                          "above the lowest terrain, or the torso touches the terrain."))
+        var = Boolean(
+            "fallen",
+            causality=Fmi2Causality.output,
+            variability=Fmi2Variability.discrete,
+            getter=lambda: self._fallen,
+            description=(
+                "The robot has fallen (latched): torso tilt > tiltLimit, CoM lower than fallHeight "
+                "above the lowest terrain, or the torso touches the terrain."
+            ),
+        )
         self.register_variable(var)
         self._t_vrs.append(var.value_reference)
         self._register_slips("Communication steps in which a limb carrying > 20 N slid over its contact at > 2 cm/s.")
@@ -182,8 +209,15 @@ class MujocoPlant(PlantSlave):
         for name in self._param_names:
             default = getattr(mr.Params, name)
             v = getattr(self, name)
-            kw[name] = str(v) if isinstance(default, str) else bool(v) if isinstance(default, bool) else \
-                int(v) if isinstance(default, int) else float(v)
+            kw[name] = (
+                str(v)
+                if isinstance(default, str)
+                else bool(v)
+                if isinstance(default, bool)
+                else int(v)
+                if isinstance(default, int)
+                else float(v)
+            )
         return mr.Params(**kw)
 
     def _inputs(self):

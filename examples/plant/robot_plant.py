@@ -104,8 +104,7 @@ def parse_steps(text):
         fields = part.replace(",", " ").split()
         if len(fields) != 5:
             raise ValueError(
-                f"parameter `steps`, region {k + 1} ({part!r}): expected 5 numbers "
-                f"'x0 x1 y0 y1 dz', got {len(fields)}"
+                f"parameter `steps`, region {k + 1} ({part!r}): expected 5 numbers 'x0 x1 y0 y1 dz', got {len(fields)}"
             )
         try:
             x0, x1, y0, y1, dz = (float(f) for f in fields)
@@ -122,8 +121,9 @@ def parse_steps(text):
 class Terrain:
     """Height map z = h(x, y) [m]."""
 
-    def __init__(self, kind=0, steps="", seed=0, block_size=0.2, block_height=0.01,
-                 block_fill=0.3, blocks_start_x=0.15):
+    def __init__(
+        self, kind=0, steps="", seed=0, block_size=0.2, block_height=0.01, block_fill=0.3, blocks_start_x=0.15
+    ):
         if kind not in range(len(TERRAIN_KINDS)):
             choices = ", ".join(f"{k} = {n}" for k, n in enumerate(TERRAIN_KINDS))
             raise ValueError(f"parameter `terrain` = {kind!r}: must be one of {choices}")
@@ -132,8 +132,12 @@ class Terrain:
         self.regions = parse_steps(steps)
         if kind == "step" and not self.regions:
             raise ValueError("parameter `terrain` = 1 (step) needs at least one region in parameter `steps`")
-        for name, v in (("blockSize", block_size), ("blockHeight", block_height),
-                        ("blockFill", block_fill), ("blocksStartX", blocks_start_x)):
+        for name, v in (
+            ("blockSize", block_size),
+            ("blockHeight", block_height),
+            ("blockFill", block_fill),
+            ("blocksStartX", blocks_start_x),
+        ):
             if not math.isfinite(v):
                 raise ValueError(f"parameter `{name}` = {v}: must be finite")
         if kind == "blocks":
@@ -216,8 +220,14 @@ class PlantSlave(Fmi2Slave):
         def put(v, k=k):
             self._u[k] = float(v)
 
-        var = Real(name, causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
-                   description=desc, getter=get, setter=put)
+        var = Real(
+            name,
+            causality=Fmi2Causality.input,
+            variability=Fmi2Variability.continuous,
+            description=desc,
+            getter=get,
+            setter=put,
+        )
         self.register_variable(var)
         return var.value_reference
 
@@ -228,15 +238,25 @@ class PlantSlave(Fmi2Slave):
         def put(v, i=i):
             self._stance[i] = bool(v)
 
-        var = Boolean(f"{limb}.ref.inContact", causality=Fmi2Causality.input,
-                      variability=Fmi2Variability.discrete, getter=get, setter=put,
-                      description=f"The {limb} stands (generator output {limb}.inContact).")
+        var = Boolean(
+            f"{limb}.ref.inContact",
+            causality=Fmi2Causality.input,
+            variability=Fmi2Variability.discrete,
+            getter=get,
+            setter=put,
+            description=f"The {limb} stands (generator output {limb}.inContact).",
+        )
         self.register_variable(var)
         return var.value_reference
 
     def _register_out(self, name, k, desc):
-        var = Real(name, causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
-                   description=desc, getter=(lambda k=k: self._y[k]))
+        var = Real(
+            name,
+            causality=Fmi2Causality.output,
+            variability=Fmi2Variability.continuous,
+            description=desc,
+            getter=(lambda k=k: self._y[k]),
+        )
         self.register_variable(var)
         return var.value_reference
 
@@ -244,16 +264,22 @@ class PlantSlave(Fmi2Slave):
         """The ``<limb>.touching`` outputs; returns their value references."""
         vrs = []
         for i, limb in enumerate(LIMBS):
-            var = Boolean(f"{limb}.touching", causality=Fmi2Causality.output, variability=Fmi2Variability.discrete,
-                          description=f"The {limb} touches the terrain.", getter=(lambda i=i: self._touching[i]))
+            var = Boolean(
+                f"{limb}.touching",
+                causality=Fmi2Causality.output,
+                variability=Fmi2Variability.discrete,
+                description=f"The {limb} touches the terrain.",
+                getter=(lambda i=i: self._touching[i]),
+            )
             self.register_variable(var)
             vrs.append(var.value_reference)
         return vrs
 
     def _register_slips(self, description):
         """The Integer output ``slips`` (attribute ``slips``)."""
-        var = Integer("slips", causality=Fmi2Causality.output, variability=Fmi2Variability.discrete,
-                      description=description)
+        var = Integer(
+            "slips", causality=Fmi2Causality.output, variability=Fmi2Variability.discrete, description=description
+        )
         self.register_variable(var)
         self._slips_vr = [var.value_reference]
 
@@ -336,14 +362,31 @@ class RobotPlant(PlantSlave):
 
         par = Fmi2Causality.parameter
         fixed = Fmi2Variability.fixed
-        self.register_variable(Integer("terrain", causality=par, variability=fixed, description=(
-            "Terrain kind: 0 = flat (z = 0), 1 = step (flat + the regions of `steps`), "
-            "2 = blocks (seeded random blocks + the regions of `steps`).")))
-        self.register_variable(String("steps", causality=par, variability=fixed, description=(
-            "Raised/lowered regions 'x0 x1 y0 y1 dz; ...' [m]: inside [x0,x1) x [y0,y1) the "
-            "terrain height changes by dz (any terrain kind).")))
-        self.register_variable(Integer("seed", causality=par, variability=fixed,
-                                       description="Seed of the random blocks."))
+        self.register_variable(
+            Integer(
+                "terrain",
+                causality=par,
+                variability=fixed,
+                description=(
+                    "Terrain kind: 0 = flat (z = 0), 1 = step (flat + the regions of `steps`), "
+                    "2 = blocks (seeded random blocks + the regions of `steps`)."
+                ),
+            )
+        )
+        self.register_variable(
+            String(
+                "steps",
+                causality=par,
+                variability=fixed,
+                description=(
+                    "Raised/lowered regions 'x0 x1 y0 y1 dz; ...' [m]: inside [x0,x1) x [y0,y1) the "
+                    "terrain height changes by dz (any terrain kind)."
+                ),
+            )
+        )
+        self.register_variable(
+            Integer("seed", causality=par, variability=fixed, description="Seed of the random blocks.")
+        )
         for name, desc in (
             ("blockSize", "Edge of the square grid cells of the random blocks [m]."),
             ("blockHeight", "Height of a random block [m] (the paper: 1 cm)."),
@@ -363,22 +406,34 @@ class RobotPlant(PlantSlave):
             b = IN_PER_LIMB * i
             for k, what in enumerate(("position", "force", "moment")):
                 for a, ax in enumerate(AXES):
-                    vr = self._register_in(f"{limb}.ref.{what}.{ax}", b + 3 * k + a, (
-                        f"Reference {what} of the {limb} (generator output {limb}.{what}.{ax})."))
+                    vr = self._register_in(
+                        f"{limb}.ref.{what}.{ax}",
+                        b + 3 * k + a,
+                        (f"Reference {what} of the {limb} (generator output {limb}.{what}.{ax})."),
+                    )
                     self._u_vrs.append(vr)
         for a, ax in enumerate(AXES):
-            self._u_vrs.append(self._register_in(
-                f"com.ref.{ax}", IN_PER_LIMB * len(LIMBS) + a, f"CoM reference (generator com.{ax})."))
+            self._u_vrs.append(
+                self._register_in(f"com.ref.{ax}", IN_PER_LIMB * len(LIMBS) + a, f"CoM reference (generator com.{ax}).")
+            )
         for i, limb in enumerate(LIMBS):
-            self._u_vrs.append(self._register_in(
-                f"{limb}.ref.velocity.z", N_OUT + i,
-                f"Vertical reference velocity of the {limb} (generator output {limb}.velocity.z)."))
+            self._u_vrs.append(
+                self._register_in(
+                    f"{limb}.ref.velocity.z",
+                    N_OUT + i,
+                    f"Vertical reference velocity of the {limb} (generator output {limb}.velocity.z).",
+                )
+            )
         for f, foot in enumerate(FEET_NAMES):
             for c, comp in enumerate(QUAT):
-                self._u_vrs.append(self._register_in(
-                    f"{foot}.ref.orientation.{comp}", N_ORIENT + 4 * f + c,
-                    f"Reference orientation of the {foot} as a unit quaternion, {comp} (generator output "
-                    f"{foot}.orientation.{comp}; start: upright, no yaw): turns the sole for the terrain contact."))
+                self._u_vrs.append(
+                    self._register_in(
+                        f"{foot}.ref.orientation.{comp}",
+                        N_ORIENT + 4 * f + c,
+                        f"Reference orientation of the {foot} as a unit quaternion, {comp} (generator output "
+                        f"{foot}.orientation.{comp}; start: upright, no yaw): turns the sole for the terrain contact.",
+                    )
+                )
         self._b_vrs = []
         for i, limb in enumerate(LIMBS):
             self._b_vrs.append(self._register_bool_in(i, limb))
@@ -386,17 +441,21 @@ class RobotPlant(PlantSlave):
         self._y_vrs = []
         for i, limb in enumerate(LIMBS):
             b = OUT_PER_LIMB * i
-            for k, (what, desc) in enumerate((
-                ("position", "Actual position of the {limb} [m], {ax}."),
-                ("force", "Contact force on the {limb} (world frame) [N], {ax}."),
-                ("moment", "Contact moment on the {limb} about its position (world frame) [N.m], {ax}."),
-            )):
+            for k, (what, desc) in enumerate(
+                (
+                    ("position", "Actual position of the {limb} [m], {ax}."),
+                    ("force", "Contact force on the {limb} (world frame) [N], {ax}."),
+                    ("moment", "Contact moment on the {limb} about its position (world frame) [N.m], {ax}."),
+                )
+            ):
                 for a, ax in enumerate(AXES):
-                    self._y_vrs.append(self._register_out(
-                        f"{limb}.{what}.{ax}", b + 3 * k + a, desc.format(limb=limb, ax=ax)))
+                    self._y_vrs.append(
+                        self._register_out(f"{limb}.{what}.{ax}", b + 3 * k + a, desc.format(limb=limb, ax=ax))
+                    )
         for a, ax in enumerate(AXES):
-            self._y_vrs.append(self._register_out(
-                f"com.{ax}", OUT_PER_LIMB * len(LIMBS) + a, f"Plant CoM position [m], {ax}."))
+            self._y_vrs.append(
+                self._register_out(f"com.{ax}", OUT_PER_LIMB * len(LIMBS) + a, f"Plant CoM position [m], {ax}.")
+            )
         self._t_vrs = self._register_touching()
         self._register_slips("Cycles in which a standing limb's commanded force left the friction pyramid.")
         self._n_u = len(self._u_vrs)
@@ -426,8 +485,18 @@ class RobotPlant(PlantSlave):
             self._fail(e)
 
     def _setup(self):
-        for name in ("blockSize", "blockHeight", "blockFill", "blocksStartX", "soleLength",
-                     "soleWidth", "stiffness", "damping", "friction", "comTimeConstant"):
+        for name in (
+            "blockSize",
+            "blockHeight",
+            "blockFill",
+            "blocksStartX",
+            "soleLength",
+            "soleWidth",
+            "stiffness",
+            "damping",
+            "friction",
+            "comTimeConstant",
+        ):
             v = float(getattr(self, name))
             if not math.isfinite(v):
                 raise ValueError(f"parameter `{name}` = {v}: must be finite")
@@ -437,8 +506,15 @@ class RobotPlant(PlantSlave):
                 raise ValueError(f"parameter `{name}` = {getattr(self, name)}: must be >= 0")
         if not self.stiffness > 0.0:
             raise ValueError(f"parameter `stiffness` = {self.stiffness}: must be > 0")
-        self._ground = Terrain(int(self.terrain), str(self.steps), int(self.seed), self.blockSize,
-                               self.blockHeight, self.blockFill, self.blocksStartX)
+        self._ground = Terrain(
+            int(self.terrain),
+            str(self.steps),
+            int(self.seed),
+            self.blockSize,
+            self.blockHeight,
+            self.blockFill,
+            self.blocksStartX,
+        )
         self._z_top = self._ground.max_height() + TOUCH_TOL
 
     def do_step(self, current_time, step_size):
@@ -487,11 +563,11 @@ class RobotPlant(PlantSlave):
             if pz > z_top:  # above the highest terrain point: free
                 touching[i] = False
                 rest[i] = 0.0
-                y[b + 3:b + 9] = ZERO6
+                y[b + 3 : b + 9] = ZERO6
                 continue
             px = u[b]
             py = u[b + 1]
-            q = tuple(u[N_ORIENT + 4 * i:N_ORIENT + 4 * i + 4]) if foot else IDENTITY
+            q = tuple(u[N_ORIENT + 4 * i : N_ORIENT + 4 * i + 4]) if foot else IDENTITY
             g = geo[i]
             if g[0] == px and g[1] == py and g[3] == q:
                 zg = g[2]
@@ -505,7 +581,7 @@ class RobotPlant(PlantSlave):
             if pen < -TOUCH_TOL:
                 touching[i] = False
                 rest[i] = 0.0
-                y[b + 3:b + 9] = ZERO6
+                y[b + 3 : b + 9] = ZERO6
                 continue
             if pen < 0.0:  # noqa: PLR1730 (hot path: no call)
                 pen = 0.0
@@ -521,7 +597,7 @@ class RobotPlant(PlantSlave):
                     self.slips += 1
             else:
                 fz = self.stiffness * (pen - rest[i]) - self.damping * u[N_OUT + i]
-                y[b + 3:b + 9] = (0.0, 0.0, fz if fz > 0.0 else 0.0, 0.0, 0.0, 0.0)  # noqa: FURB136
+                y[b + 3 : b + 9] = (0.0, 0.0, fz if fz > 0.0 else 0.0, 0.0, 0.0, 0.0)  # noqa: FURB136
         tau = self.comTimeConstant
         if tau > 0.0 and not init:
             g = 1.0 - math.exp(-h / tau)

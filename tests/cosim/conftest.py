@@ -35,8 +35,9 @@ def _scenario_run(make):
     @pytest.fixture(scope="session")
     def run(fmus):
         sc = make()
-        return sc, master_fmpy.simulate(sc.stop, sc.gen_params(), sc.plant_params, step=scenarios.STEP,
-                                        events=sc.events)
+        return sc, master_fmpy.simulate(
+            sc.stop, sc.gen_params(), sc.plant_params, step=scenarios.STEP, events=sc.events
+        )
 
     return run
 

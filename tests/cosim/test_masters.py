@@ -15,7 +15,7 @@ from mcc_cosim.paths import CONNECTIONS_CSV, GENERATOR, PLANT
 def max_diff(a, b, names, a_from=0, b_from=0):
     n = min(len(a) - a_from, len(b) - b_from)
     assert n > 0
-    return max(float(np.max(np.abs(a[c][a_from:a_from + n] - b[c][b_from:b_from + n]))) for c in names)
+    return max(float(np.max(np.abs(a[c][a_from : a_from + n] - b[c][b_from : b_from + n]))) for c in names)
 
 
 def data_columns(res):
@@ -73,9 +73,11 @@ def test_ssp_with_fmpy_simulate_ssp(ssp_file, uneven_run):
     res = ssp.simulate_fmpy(ssp_file, sc.stop, step=scenarios.STEP)
     cols = data_columns(res)
     # the connectors: every connected variable of both instances
-    assert len(cols) == len({(c.source, c.source_var) for c in connections.table()}
-                            | {(c.target, c.target_var) for c in connections.table()})
-    assert np.max(np.abs(res.time - ref.time[1:len(res) + 1])) < 1e-9
+    assert len(cols) == len(
+        {(c.source, c.source_var) for c in connections.table()}
+        | {(c.target, c.target_var) for c in connections.table()}
+    )
+    assert np.max(np.abs(res.time - ref.time[1 : len(res) + 1])) < 1e-9
     # fmpy's loop starts from connectors at 0 instead of exchanging the initial outputs,
     # so its first step differs; from the second step on it is the same system.
     outputs = [c for c in cols if c in ref.columns]  # (the fmpy master records outputs only)

@@ -17,7 +17,7 @@ class Plant(SteppedPlant):
     def __init__(self, path, **params):
         super().__init__(path, **params)
         # the limbs as the plant's modelDescription names them (`<limb>.ref.inContact`)
-        self.limbs = [n[:-len(REF_CONTACT)] for n in self.fmu.vars if n.endswith(REF_CONTACT)]
+        self.limbs = [n[: -len(REF_CONTACT)] for n in self.fmu.vars if n.endswith(REF_CONTACT)]
 
     def ref(self, limb, pos=None, force=None, moment=None, vz=None, standing=None):
         for what, vals in (("position", pos), ("force", force), ("moment", moment)):
@@ -203,16 +203,19 @@ def test_com_follows_its_reference(plant):
         assert q.i.get("com.x") == pytest.approx(x, rel=1e-12)
 
 
-@pytest.mark.parametrize("params, needle", [
-    ({"terrain": 5}, "parameter `terrain` = 5"),
-    ({"terrain": 1}, "needs at least one region in parameter `steps`"),
-    ({"terrain": 1, "steps": "0 1 0 1"}, "region 1 ('0 1 0 1'): expected 5 numbers"),
-    ({"terrain": 1, "steps": "0 1 0 1 0.1; 1 0 0 1 0.1"}, "region 2 ('1 0 0 1 0.1'): needs x0 < x1"),
-    ({"terrain": 1, "steps": "0 1 0 x 0.1"}, "not a number"),
-    ({"stiffness": 0.0}, "parameter `stiffness` = 0.0: must be > 0"),
-    ({"terrain": 2, "blockFill": 1.5}, "parameter `blockFill` = 1.5"),
-    ({"damping": float("nan")}, "parameter `damping` = nan: must be finite"),
-])
+@pytest.mark.parametrize(
+    "params, needle",
+    [
+        ({"terrain": 5}, "parameter `terrain` = 5"),
+        ({"terrain": 1}, "needs at least one region in parameter `steps`"),
+        ({"terrain": 1, "steps": "0 1 0 1"}, "region 1 ('0 1 0 1'): expected 5 numbers"),
+        ({"terrain": 1, "steps": "0 1 0 1 0.1; 1 0 0 1 0.1"}, "region 2 ('1 0 0 1 0.1'): needs x0 < x1"),
+        ({"terrain": 1, "steps": "0 1 0 x 0.1"}, "not a number"),
+        ({"stiffness": 0.0}, "parameter `stiffness` = 0.0: must be > 0"),
+        ({"terrain": 2, "blockFill": 1.5}, "parameter `blockFill` = 1.5"),
+        ({"damping": float("nan")}, "parameter `damping` = nan: must be finite"),
+    ],
+)
 def test_bad_parameters_are_rejected_naming_the_cause(plant, params, needle):
     p = plant(**params)
     with pytest.raises(FmuError) as e:

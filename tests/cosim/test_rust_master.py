@@ -24,8 +24,13 @@ def master():
 
 
 def run(master, *args, check=True):
-    p = subprocess.run([master, "--no-progress", "--python", sys.executable, *args],
-                       capture_output=True, text=True, cwd=REPO, check=False)
+    p = subprocess.run(
+        [master, "--no-progress", "--python", sys.executable, *args],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        check=False,
+    )
     if check:
         assert p.returncode == 0, p.stderr
     return p
@@ -71,16 +76,19 @@ def test_online_plan_parameter_from_the_command_line(master, timing_run, tmp_pat
     assert_same(Result.read_csv(out), ref)
 
 
-@pytest.mark.parametrize("args, needle", [
-    (["--plant", "/nonexistent/Plant.fmu"], "FMU /nonexistent/Plant.fmu does not exist"),
-    (["--set", "plant.nosuch=1"], "no variable named `nosuch`"),
-    (["--set", "plant.seed=1.5"], "plant.seed = \"1.5\": not an integer"),
-    (["--set", "plant.terrain=7"], "parameter `terrain` = 7: must be one of"),
-    (["--set", "generator.plan=/nonexistent/plan.toml"], "cannot read plan file `/nonexistent/plan.toml`"),
-    (["--set", "generator.com.x=1"], "generator.com.x is an output, not a parameter or input"),
-    (["--step", "0"], "--step 0: must be a positive number"),
-    (["--bogus"], "unknown argument \"--bogus\""),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--plant", "/nonexistent/Plant.fmu"], "FMU /nonexistent/Plant.fmu does not exist"),
+        (["--set", "plant.nosuch=1"], "no variable named `nosuch`"),
+        (["--set", "plant.seed=1.5"], 'plant.seed = "1.5": not an integer'),
+        (["--set", "plant.terrain=7"], "parameter `terrain` = 7: must be one of"),
+        (["--set", "generator.plan=/nonexistent/plan.toml"], "cannot read plan file `/nonexistent/plan.toml`"),
+        (["--set", "generator.com.x=1"], "generator.com.x is an output, not a parameter or input"),
+        (["--step", "0"], "--step 0: must be a positive number"),
+        (["--bogus"], 'unknown argument "--bogus"'),
+    ],
+)
 def test_errors_name_the_cause(master, fmus, args, needle):
     p = run(master, "--stop", "0.01", "--out", "-", *args, check=False)
     assert p.returncode == 1
@@ -88,9 +96,14 @@ def test_errors_name_the_cause(master, fmus, args, needle):
 
 
 def test_missing_python_is_reported(master, fmus):
-    p = subprocess.run([master, "--no-progress", "--python", "/nonexistent/python3", "--stop", "0.01", "--out", "-"],
-                       capture_output=True, text=True, cwd=REPO, check=False,
-                       env={k: v for k, v in os.environ.items() if k != "PYTHON"})
+    p = subprocess.run(
+        [master, "--no-progress", "--python", "/nonexistent/python3", "--stop", "0.01", "--out", "-"],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        check=False,
+        env={k: v for k, v in os.environ.items() if k != "PYTHON"},
+    )
     assert p.returncode == 1
     assert "needs libpython" in p.stderr and "--python" in p.stderr, p.stderr
 

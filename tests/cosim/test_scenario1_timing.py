@@ -2,7 +2,6 @@
 right-foot landing and 2 cm lower under the first left-foot landing. The contacts come
 from the plant's terrain; the generator must shorten / extend those single supports."""
 
-
 import pytest
 
 from mcc_cosim import analysis, scenarios
@@ -40,8 +39,11 @@ def test_late_contact_extends_the_single_support(run):
 
 def test_flat_landings_are_on_time_within_the_detection_delay(run):
     sc, plan, res = run
-    others = {j: s for j, s in shifts_by_phase(plan, res).items()
-              if j not in (sc.notes["early_phase"], sc.notes["late_phase"])}
+    others = {
+        j: s
+        for j, s in shifts_by_phase(plan, res).items()
+        if j not in (sc.notes["early_phase"], sc.notes["late_phase"])
+    }
     assert len(others) == len(plan.landings()) - 2
     for j, s in others.items():
         assert 0 <= s <= 4 * H + 1e-9, (j, s)

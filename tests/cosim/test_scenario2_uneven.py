@@ -1,7 +1,6 @@
 """Scenario 2 (paper §IV-B): the default plan (biped walk, waist lowered 0.2 m, quadruped
 trot, back to biped) on seeded random 1 cm blocks, closed loop through fmpy."""
 
-
 import numpy as np
 import pytest
 

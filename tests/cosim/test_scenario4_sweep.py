@@ -21,8 +21,11 @@ def sweep(fmus):
 
 
 def test_all_20_seeds_succeed(sweep):
-    failed = {seed: {k: v for k, v in s.items() if k not in ("shifts", "landing_heights")}
-              for seed, s in sweep.items() if not s["success"]}
+    failed = {
+        seed: {k: v for k, v in s.items() if k not in ("shifts", "landing_heights")}
+        for seed, s in sweep.items()
+        if not s["success"]
+    }
     assert len(sweep) == 20
     assert not failed, failed
 
@@ -32,8 +35,10 @@ def test_timing_shift_distribution(sweep, capsys):
     hist = collections.Counter(shifts)
     with capsys.disabled():
         ok = sum(s["success"] for s in sweep.values())
-        print(f"\nscenario 4: success {ok}/20; timing shifts [s] over {len(shifts)} landings: "
-              f"{dict(sorted(hist.items()))}")
+        print(
+            f"\nscenario 4: success {ok}/20; timing shifts [s] over {len(shifts)} landings: "
+            f"{dict(sorted(hist.items()))}"
+        )
     # 1 cm blocks at 0.2 m/s: phases end 0.05 s early on blocks, on time on the floor,
     # plus the <= 4-step detection delay: two clusters, both populated.
     early = [x for x in shifts if x < -0.025]

@@ -22,8 +22,8 @@ def loaded(fmus):
 def test_csv_matches_the_code_and_extends_the_kinematic_table():
     table = connections.table()
     assert connections.read_csv(CONNECTIONS_CSV) == table
-    assert table[:len(base.core_table())] == base.core_table()
-    extra = table[len(base.core_table()):]
+    assert table[: len(base.core_table())] == base.core_table()
+    extra = table[len(base.core_table()) :]
     assert sum(connections.is_optional(c) for c in extra) == 12
     assert len(extra) == 8 + 3 + 12
 
@@ -53,17 +53,19 @@ class _Block:
         self.values = list(values)
 
 
-
-
 def test_negative_normal_forces_reach_the_generator_unchanged():
     # The generator takes a finite pulling force as "not in contact": the master must not
     # alter what the plant measures.
     # (the master's transfers: mcc_cosim.exchange.Exchange)
     m = Exchange.__new__(Exchange)
     src = (PLANT, "Real")
-    m.targets = {(GENERATOR, "Real"): [(src, 0, "leftFoot.measured.force.x"),
-                                       (src, 1, "leftFoot.measured.force.z"),
-                                       (src, 2, "rightFoot.measured.force.z")]}
+    m.targets = {
+        (GENERATOR, "Real"): [
+            (src, 0, "leftFoot.measured.force.x"),
+            (src, 1, "leftFoot.measured.force.z"),
+            (src, 2, "rightFoot.measured.force.z"),
+        ]
+    }
     m.target_blocks = {(GENERATOR, "Real"): _Block()}
     m.write(GENERATOR, {PLANT: {"Real": [-5.0, -12.5, 30.0]}})
     assert m.target_blocks[(GENERATOR, "Real")].values == [-5.0, -12.5, 30.0]

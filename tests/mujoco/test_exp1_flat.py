@@ -55,7 +55,9 @@ def test_landed_heights_and_generator_com_height_within_3mm(run):
     com = np.array([g for _, g, _ in E.com_height_errors(res, plan)])
     ok = np.max(np.abs(landed)) <= 3e-3 and np.max(np.abs(com)) <= 3e-3
     if not ok and not res.meta["measured_positions"]:
-        pytest.xfail(f"needs the generator inputs <limb>.measured.position.* (issue 13 (b)): landed contact heights "
-                     f"{1000 * landed.min():+.1f} .. {1000 * landed.max():+.1f} mm, generator CoM height - plan "
-                     f"{1000 * com.min():+.1f} .. {1000 * com.max():+.1f} mm")
+        pytest.xfail(
+            f"needs the generator inputs <limb>.measured.position.* (issue 13 (b)): landed contact heights "
+            f"{1000 * landed.min():+.1f} .. {1000 * landed.max():+.1f} mm, generator CoM height - plan "
+            f"{1000 * com.min():+.1f} .. {1000 * com.max():+.1f} mm"
+        )
     assert ok, (landed, com)

@@ -13,8 +13,10 @@ SEEDS = (1, 2, 3, 4)
 def swept(tmp_path_factory, fmus):
     out = tmp_path_factory.mktemp("sweep") / "blocks.parquet"
     tasks = sweep.make_tasks("blocks", heights=(0.01,), seeds=SEEDS)
-    bad = [{"experiment": "blocks", "height": 0.01, "seed": 1, "sensing": True, "raise": True, "key": "test/raise"},
-           {"experiment": "blocks", "height": 0.01, "seed": 1, "sensing": True, "die": True, "key": "test/die"}]
+    bad = [
+        {"experiment": "blocks", "height": 0.01, "seed": 1, "sensing": True, "raise": True, "key": "test/raise"},
+        {"experiment": "blocks", "height": 0.01, "seed": 1, "sensing": True, "die": True, "key": "test/die"},
+    ]
     rows, stats = sweep.run(tasks + bad, out, *fmus, workers=2, progress=False, log=lambda s: None)
     return out, tasks, rows, stats
 

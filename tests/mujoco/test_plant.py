@@ -15,8 +15,12 @@ from mcc_cosim.testing import SteppedPlant, plant_fixture, uncarried_imports
 from robot_plant import Terrain
 
 LIMBS = mr.LIMBS
-STAND = {"leftFoot": (0.0, 0.1, 0.0), "rightFoot": (0.0, -0.1, 0.0),
-         "leftHand": (1.7, 0.25, 0.1), "rightHand": (1.7, -0.25, 0.1)}
+STAND = {
+    "leftFoot": (0.0, 0.1, 0.0),
+    "rightFoot": (0.0, -0.1, 0.0),
+    "leftHand": (1.7, 0.25, 0.1),
+    "rightHand": (1.7, -0.25, 0.1),
+}
 WEIGHT = mr.TOTAL_MASS * 9.81
 
 
@@ -108,11 +112,14 @@ def _ray_height(m, d, x, y):
     return 1.0 - dist
 
 
-@pytest.mark.parametrize("params", [
-    {"terrain": 2, "seed": 7, "blockHeight": 0.01},
-    {"terrain": 2, "seed": 3, "blockHeight": 0.03, "blockFill": 0.5},
-    {"terrain": 1, "steps": "0.15 0.45 -0.25 0 0.02; 0.35 0.85 0 0.25 -0.02"},
-])
+@pytest.mark.parametrize(
+    "params",
+    [
+        {"terrain": 2, "seed": 7, "blockHeight": 0.01},
+        {"terrain": 2, "seed": 3, "blockHeight": 0.03, "blockFill": 0.5},
+        {"terrain": 1, "steps": "0.15 0.45 -0.25 0 0.02; 0.35 0.85 0 0.25 -0.02"},
+    ],
+)
 def test_terrain_geoms_are_the_kinematic_plants_height_map(params):
     p = mr.Params(**params)
     xml, _, _ = mr.build_mjcf(p, (0.0, 0.0, 0.8), np.zeros((4, 3)))
@@ -128,8 +135,7 @@ def test_terrain_geoms_are_the_kinematic_plants_height_map(params):
         x, y = rnd.uniform(-0.9, 5.9), rnd.uniform(-0.9, 0.9)
         # not within 1 mm of a cell edge
         s = p.blockSize
-        if min(abs((x - p.blocksStartX) / s - round((x - p.blocksStartX) / s)),
-               abs(y / s - round(y / s))) * s < 1e-3:
+        if min(abs((x - p.blocksStartX) / s - round((x - p.blocksStartX) / s)), abs(y / s - round(y / s))) * s < 1e-3:
             continue
         h = _ray_height(m, d, x, y)
         assert h == pytest.approx(ref.height(x, y), abs=1e-9), (x, y)

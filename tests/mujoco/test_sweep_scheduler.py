@@ -30,8 +30,23 @@ def test_sweep_on_an_existing_cluster(tmp_path, fmus):
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     sfile = tmp_path / "scheduler.json"
     log = open(tmp_path / "cluster.log", "w")  # noqa: SIM115 - closed below
-    sched = subprocess.Popen([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-                              "--scheduler-file", str(sfile)], cwd=tmp_path, env=env, stdout=log, stderr=log)
+    sched = subprocess.Popen(
+        [
+            str(DASK),
+            "scheduler",
+            "--host",
+            "127.0.0.1",
+            "--port",
+            "0",
+            "--no-dashboard",
+            "--scheduler-file",
+            str(sfile),
+        ],
+        cwd=tmp_path,
+        env=env,
+        stdout=log,
+        stderr=log,
+    )
     worker = None
     try:
         deadline = time.monotonic() + 60
@@ -40,8 +55,13 @@ def test_sweep_on_an_existing_cluster(tmp_path, fmus):
         assert sfile.is_file(), "the scheduler did not start"
         address = json.loads(sfile.read_text())["address"]
         assert address.startswith("tcp://127.0.0.1:")
-        worker = subprocess.Popen([str(DASK), "worker", address, "--nworkers", "1", "--nthreads", "1",
-                                   "--no-dashboard"], cwd=tmp_path, env=env, stdout=log, stderr=log)
+        worker = subprocess.Popen(
+            [str(DASK), "worker", address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard"],
+            cwd=tmp_path,
+            env=env,
+            stdout=log,
+            stderr=log,
+        )
         tasks = sweep.make_tasks("push", impulses=(8.0,), directions=(1.0,))
         out = tmp_path / "push.parquet"
         _, stats = sweep.run(tasks, out, *fmus, scheduler=address, progress=False, log=lambda s: None)

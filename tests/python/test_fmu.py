@@ -216,7 +216,9 @@ def test_valid_plan_during_run_replans(fmu):
 
 
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
-@pytest.mark.parametrize("name", ["leftFoot.measured.force.z", "rightHand.measured.moment.y", "modification.comHeightOffset"])
+@pytest.mark.parametrize(
+    "name", ["leftFoot.measured.force.z", "rightHand.measured.moment.y", "modification.comHeightOffset"]
+)
 def test_non_finite_input_is_refused_without_advancing(fmu, name, value):
     s, t = running(fmu, 20)
     before = fmu.snapshot(s)

@@ -1,4 +1,5 @@
 """The fmpy example of the README runs as written and prints a CoM past the first steps."""
+
 import contextlib
 import io
 import pathlib

@@ -167,13 +167,17 @@ def landings(res, plan, t_from=None, t_to=None):
             g = FMI[limb]
             # row k: the cycle in which the generator switched phase (its contact flag) and
             # the plant's state at that instant
-            out.append(Landing(
-                s.phase, limb, nxt.start,
-                bool(res.gen(f"{g}.contactDetected")[k] > 0.5),
-                bool(res.plant(f"{g}.touching")[k] > 0.5),
-                tuple(res.plant(f"{g}.position.{a}")[k] for a in "xyz"),
-                plan.phases[s.phase + 1].contacts[limb].position,
-            ))
+            out.append(
+                Landing(
+                    s.phase,
+                    limb,
+                    nxt.start,
+                    bool(res.gen(f"{g}.contactDetected")[k] > 0.5),
+                    bool(res.plant(f"{g}.touching")[k] > 0.5),
+                    tuple(res.plant(f"{g}.position.{a}")[k] for a in "xyz"),
+                    plan.phases[s.phase + 1].contacts[limb].position,
+                )
+            )
     return out
 
 
@@ -244,6 +248,7 @@ def zmp_check(res, plan_vertices, k_from=1):
 @dataclass
 class CommandLanding:
     """A landing of a walk by velocity command (the steps are the generator's, not a plan's)."""
+
     limb: str  # plan name
     time: float  # the cycle in which the generator took the contact (inContact turned on)
     detected: bool  # the generator's contactDetected then
@@ -262,14 +267,17 @@ def command_landings(res):
         on = res.gen(f"{g}.inContact") > 0.5
         for k in np.nonzero(on[1:] & ~on[:-1])[0] + 1:
             q = orientation(res, g, k)
-            out.append(CommandLanding(
-                limb, float(t[k]),
-                bool(res.gen(f"{g}.contactDetected")[k] > 0.5),
-                bool(res.plant(f"{g}.touching")[k] > 0.5),
-                tuple(float(res.plant(f"{g}.position.{a}")[k]) for a in "xyz"),
-                tuple(float(res.gen(f"{g}.position.{a}")[k]) for a in "xyz"),
-                heading(q) if q is not None else 0.0,
-            ))
+            out.append(
+                CommandLanding(
+                    limb,
+                    float(t[k]),
+                    bool(res.gen(f"{g}.contactDetected")[k] > 0.5),
+                    bool(res.plant(f"{g}.touching")[k] > 0.5),
+                    tuple(float(res.plant(f"{g}.position.{a}")[k]) for a in "xyz"),
+                    tuple(float(res.gen(f"{g}.position.{a}")[k]) for a in "xyz"),
+                    heading(q) if q is not None else 0.0,
+                )
+            )
     return sorted(out, key=lambda x: x.time)
 
 

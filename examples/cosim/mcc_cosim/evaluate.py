@@ -24,8 +24,9 @@ def goal_error(plan, res):
         pts.append(c.position)
     w = np.array(w) / sum(w)
     xy = np.sum([wi * np.array(p[:2]) for wi, p in zip(w, pts, strict=True)], axis=0)
-    ground = sum(wi * res.plant(f"{analysis.FMI_NAMES[limb]}.position.z")[-1]
-                 for wi, limb in zip(w, last.contacts, strict=True))
+    ground = sum(
+        wi * res.plant(f"{analysis.FMI_NAMES[limb]}.position.z")[-1] for wi, limb in zip(w, last.contacts, strict=True)
+    )
     heights = [p.com_height for p in plan.phases if p.com_height is not None]
     z = (heights[-1] if heights else plan.initial_com_height) + ground
     com = np.array([res.plant(f"com.{a}")[-1] for a in "xyz"])
@@ -49,8 +50,13 @@ def _every_cycle(res, vertices, mu, lands):
         "slips": int(res.plant("slips")[-1]),
         "qp_failures": qp_failures,
         "landing_heights": [x.position[2] for x in lands],
-        "cycles_ok": (not nan and z.max_outside <= ZMP_TOLERANCE and z.max_cop_outside <= ZMP_TOLERANCE
-                      and friction <= 1e-9 and qp_failures == 0),
+        "cycles_ok": (
+            not nan
+            and z.max_outside <= ZMP_TOLERANCE
+            and z.max_cop_outside <= ZMP_TOLERANCE
+            and friction <= 1e-9
+            and qp_failures == 0
+        ),
     }
     return entries, z
 

@@ -67,9 +67,11 @@ class Exchange:
             if c.source_var not in src_names:
                 raise ValueError(f"connection {c}: the source output is not recorded")
             self.targets.setdefault((c.target, c.type), []).append(
-                ((c.source, c.type), src_names.index(c.source_var), c.target_var))
-        self.target_blocks = {key: instances[key[0]].block([t[2] for t in items], key[1])
-                              for key, items in self.targets.items()}
+                ((c.source, c.type), src_names.index(c.source_var), c.target_var)
+            )
+        self.target_blocks = {
+            key: instances[key[0]].block([t[2] for t in items], key[1]) for key, items in self.targets.items()
+        }
 
     def read(self, name):
         """The recorded outputs of instance ``name``: {type: list of values}."""

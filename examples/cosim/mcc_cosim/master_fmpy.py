@@ -23,13 +23,20 @@ from .paths import GENERATOR, PLANT, generator_fmu, plant_fmu
 
 
 class FmpyMaster:
-    def __init__(self, generator_params=None, plant_params=None, step=0.005, connections=None,
-                 generator_path=None, plant_path=None, logging_on=None):
+    def __init__(
+        self,
+        generator_params=None,
+        plant_params=None,
+        step=0.005,
+        connections=None,
+        generator_path=None,
+        plant_path=None,
+        logging_on=None,
+    ):
         self.step = float(step)
         if not self.step > 0.0:
             raise ValueError(f"communication step {step}: must be > 0")
-        self.fmus = {GENERATOR: Fmu(generator_path or generator_fmu()),
-                     PLANT: Fmu(plant_path or plant_fmu())}
+        self.fmus = {GENERATOR: Fmu(generator_path or generator_fmu()), PLANT: Fmu(plant_path or plant_fmu())}
         self.connections = list(connections or _conn.table())
         _conn.check(self.connections, self.fmus)
         self.params = {GENERATOR: dict(generator_params or {}), PLANT: dict(plant_params or {})}
@@ -76,10 +83,17 @@ class FmpyMaster:
             ex.write_all(values)
         t_end = _time.perf_counter()
         result = ex.result(rows)
-        result.meta.update(master="fmpy", step=h, start=start, stop=stop,
-                           wall_loop=t_end - t_loop0, wall_total=t_end - t_wall0,
-                           params={k: dict(v) for k, v in self.params.items()})
+        result.meta.update(
+            master="fmpy",
+            step=h,
+            start=start,
+            stop=stop,
+            wall_loop=t_end - t_loop0,
+            wall_total=t_end - t_wall0,
+            params={k: dict(v) for k, v in self.params.items()},
+        )
         return result
+
 
 def simulate(stop, generator_params=None, plant_params=None, step=0.005, events=(), **kwargs):
     """One co-simulation with fmpy (see :class:`FmpyMaster`)."""

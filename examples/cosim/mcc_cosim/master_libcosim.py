@@ -129,8 +129,9 @@ def _simulate(fmus, build, step, stop, master):
             f.cleanup()
 
 
-def simulate(stop, generator_params=None, plant_params=None, step=0.005, connections=None,
-             generator_path=None, plant_path=None):
+def simulate(
+    stop, generator_params=None, plant_params=None, step=0.005, connections=None, generator_path=None, plant_path=None
+):
     """The coupled system built with libcosim's API; returns a :class:`results.Result`."""
     _need_libcosim()
     paths = {GENERATOR: str(generator_path or generator_fmu()), PLANT: str(plant_path or plant_fmu())}
@@ -149,11 +150,18 @@ def simulate(stop, generator_params=None, plant_params=None, step=0.005, connect
         for inst, params in ((GENERATOR, generator_params or {}), (PLANT, plant_params or {})):
             for name, value in params.items():
                 _set_initial(ex, slaves[inst], fmus[inst], name, value)
-        connect = {"Real": ex.connect_real_variables, "Integer": ex.connect_integer_variables,
-                   "Boolean": ex.connect_boolean_variables}
+        connect = {
+            "Real": ex.connect_real_variables,
+            "Integer": ex.connect_integer_variables,
+            "Boolean": ex.connect_boolean_variables,
+        }
         for c in conns:
-            status = connect[c.type](slaves[c.source], fmus[c.source].var(c.source_var).valueReference,
-                                     slaves[c.target], fmus[c.target].var(c.target_var).valueReference)
+            status = connect[c.type](
+                slaves[c.source],
+                fmus[c.source].var(c.source_var).valueReference,
+                slaves[c.target],
+                fmus[c.target].var(c.target_var).valueReference,
+            )
             if status != 0:
                 raise RuntimeError(f"libcosim refused the connection {c}")
         return ex, slaves

@@ -118,13 +118,15 @@ class Instance:
             # error, unless logging is on: switch it on for pythonfmu FMUs.
             logging_on = fmu.is_pythonfmu
         self.name = name
-        self.slave = FMU2Slave(guid=fmu.md.guid, unzipDirectory=fmu.dir,
-                               modelIdentifier=fmu.md.coSimulation.modelIdentifier,
-                               instanceName=name)
+        self.slave = FMU2Slave(
+            guid=fmu.md.guid,
+            unzipDirectory=fmu.dir,
+            modelIdentifier=fmu.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
         self.fatal = False
         self.free = False
-        self.guard("fmi2Instantiate", self.slave.instantiate, callbacks=CALLBACKS,
-                   loggingOn=logging_on)
+        self.guard("fmi2Instantiate", self.slave.instantiate, callbacks=CALLBACKS, loggingOn=logging_on)
 
     # ---- error handling ---------------------------------------------------------------
     def guard(self, what, f, *args, **kwargs):

@@ -23,6 +23,8 @@ def default_plan_bytes():
     from importlib import resources
 
     return resources.files(__package__).joinpath(DEFAULT_PLAN.name).read_bytes()
+
+
 CONNECTIONS_CSV = REPO / "examples" / "cosim" / "connections.csv"
 PLOTS_DIR = REPO / "docs" / "plots"
 

@@ -74,10 +74,17 @@ def parse(text):
         dur = float(p["duration"])
         contacts = {}
         for limb, c in p.get("contacts", {}).items():
-            contacts[limb] = Contact(tuple(float(v) for v in c["position"]), c.get("ratio"),
-                                     c.get("vertices", verts[limb]), float(c.get("yaw", 0.0)))
-        phases.append(Phase(dur, float(p.get("min", dur - margin)), float(p.get("max", dur + margin)),
-                            p.get("com_height"), contacts))
+            contacts[limb] = Contact(
+                tuple(float(v) for v in c["position"]),
+                c.get("ratio"),
+                c.get("vertices", verts[limb]),
+                float(c.get("yaw", 0.0)),
+            )
+        phases.append(
+            Phase(
+                dur, float(p.get("min", dur - margin)), float(p.get("max", dur + margin)), p.get("com_height"), contacts
+            )
+        )
     return Plan(float(d["initial_com_height"]), float(d.get("step_height", 0.05)), phases, verts)
 
 
@@ -114,9 +121,11 @@ class PlanWriter:
         for limb in LIMBS:
             if limb in contacts:
                 pos, ratio = contacts[limb]
-                self.lines += [f"[phase.contacts.{limb}]",
-                               f"position = [{pos[0]!r}, {pos[1]!r}, {pos[2]!r}]",
-                               f"ratio = {ratio!r}"]
+                self.lines += [
+                    f"[phase.contacts.{limb}]",
+                    f"position = [{pos[0]!r}, {pos[1]!r}, {pos[2]!r}]",
+                    f"ratio = {ratio!r}",
+                ]
 
     def text(self):
         return "\n".join(self.lines) + "\n"
@@ -142,8 +151,7 @@ def biped_walk(steps=5, length=0.25, single=0.9, double=0.35, foot_y=0.1, stand=
     return w.text()
 
 
-def replacement_walk(left, right, first=0.3, steps=((0.15, 0.0),) * 2, single=0.7, double=0.3, final=1.5,
-                     foot_y=0.1):
+def replacement_walk(left, right, first=0.3, steps=((0.15, 0.0),) * 2, single=0.7, double=0.3, final=1.5, foot_y=0.1):
     """A new plan starting now from the stance ``left``/``right`` (xyz): double support for
     ``first`` s, then steps ``(dx, dy)`` of the midpoint (right foot first), a closing step
     and final standing."""

@@ -73,8 +73,7 @@ def fig10(res, plan, path, title):
     """CoM height (generator reference and plant), limb heights and landing heights."""
     t = res.time
     lands = analysis.landings(res, plan)
-    fig, axes = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True,
-                             gridspec_kw={"height_ratios": [1.3, 1]})
+    fig, axes = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True, gridspec_kw={"height_ratios": [1.3, 1]})
     ax = axes[0]
     _shade(ax, res)
     ax.plot(t, res.gen("com.z"), color="k", lw=1.4, label="CoM height reference (generator)")
@@ -82,8 +81,14 @@ def fig10(res, plan, path, title):
     ends = plan.starts()[1:]
     heights = [(p.com_height, s) for p, s in zip(plan.phases, ends, strict=True) if p.com_height is not None]
     if heights:
-        ax.plot([0.0] + [s for _, s in heights], [plan.initial_com_height] + [h for h, _ in heights], "o",
-                color="0.5", ms=4, label="plan waypoints (nominal time)")
+        ax.plot(
+            [0.0] + [s for _, s in heights],
+            [plan.initial_com_height] + [h for h, _ in heights],
+            "o",
+            color="0.5",
+            ms=4,
+            label="plan waypoints (nominal time)",
+        )
     ax.set_ylabel("height [m]")
     ax.legend(loc="lower left", fontsize=8)
     ax.grid(alpha=0.3)
@@ -152,8 +157,11 @@ def sweep(summaries, path, title):
     axes[0].set_ylabel("landings")
     seeds = sorted(summaries)
     ok = [1 if summaries[s]["success"] else 0 for s in seeds]
-    axes[1].bar(range(len(seeds)), [summaries[s]["total_shift"] for s in seeds],
-                color=["tab:green" if o else "tab:red" for o in ok])
+    axes[1].bar(
+        range(len(seeds)),
+        [summaries[s]["total_shift"] for s in seeds],
+        color=["tab:green" if o else "tab:red" for o in ok],
+    )
     axes[1].set_xticks(range(len(seeds)), [str(s) for s in seeds], fontsize=7)
     axes[1].set_xlabel("seed (green: all criteria met)")
     axes[1].set_ylabel("total timing shift [s]")
@@ -185,8 +193,14 @@ def top_view_command(res, vertices, path, title, events=()):
     for te, name in events:
         k = int(np.searchsorted(t, te))
         ax.plot(res.gen("com.x")[k], res.gen("com.y")[k], "o", color="tab:purple", ms=6)
-        ax.annotate(name, (res.gen("com.x")[k], res.gen("com.y")[k]), textcoords="offset points",
-                    xytext=(6, 6), color="tab:purple", fontsize=8)
+        ax.annotate(
+            name,
+            (res.gen("com.x")[k], res.gen("com.y")[k]),
+            textcoords="offset points",
+            xytext=(6, 6),
+            color="tab:purple",
+            fontsize=8,
+        )
     for limb in LIMBS[:2]:
         ax.plot([], [], color=COLORS[limb], label=limb.replace("_", " ") + " (turned sole at landing)")
     ax.set_aspect("equal")

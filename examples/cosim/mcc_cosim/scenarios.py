@@ -61,12 +61,14 @@ def timing():
     text = _plan.biped_walk(steps=5)
     plan = _plan.parse(text)
     return Scenario(
-        "timing", text,
+        "timing",
+        text,
         {"terrain": 1, "steps": steps_text(EARLY_REGION, LATE_REGION)},
         stop=round(plan.starts()[-1] + 0.5, 3),
         notes={
             # the single support phases that end with those landings (phases 1 and 3)
-            "early_phase": 1, "late_phase": 3,
+            "early_phase": 1,
+            "late_phase": 3,
             "expected_shift": abs(EARLY_DZ) / LANDING_SPEED,
         },
     )
@@ -74,8 +76,9 @@ def timing():
 
 def uneven(seed=1):
     plan = _plan.load()
-    return Scenario("uneven", "", {"terrain": 2, "seed": int(seed)}, stop=round(plan.starts()[-1] + 1.15, 3),
-                    notes={"seed": seed})
+    return Scenario(
+        "uneven", "", {"terrain": 2, "seed": int(seed)}, stop=round(plan.starts()[-1] + 1.15, 3), notes={"seed": seed}
+    )
 
 
 class OnlineChanges:
@@ -109,8 +112,7 @@ class OnlineChanges:
 def online():
     base = timing()
     ev = OnlineChanges()
-    s = Scenario("online", base.plan_text, dict(base.plant_params), stop=11.0, events=[ev],
-                 notes=dict(base.notes))
+    s = Scenario("online", base.plan_text, dict(base.plant_params), stop=11.0, events=[ev], notes=dict(base.notes))
     s.notes["changes"] = ev
     return s
 
@@ -169,12 +171,20 @@ S_TIMES = (9.0, 17.0)  # command changes [s]: turn right, stop
 
 
 def scurve(seed=1, t1=S_TIMES[0], t2=S_TIMES[1], settle=5.0):
-    script = CommandScript([
-        (0.0, 1, S_SPEED, 0.0, S_YAW_RATE),
-        (t1, 1, S_SPEED, 0.0, -S_YAW_RATE),
-        (t2, 2, 0.0, 0.0, 0.0),
-    ])
-    s = Scenario("scurve", "", {"terrain": 2, "seed": int(seed)}, stop=round(t2 + settle, 3),
-                 generator_params=script.initial(), events=[script],
-                 notes={"seed": seed, "script": script, "t1": t1, "t2": t2})
+    script = CommandScript(
+        [
+            (0.0, 1, S_SPEED, 0.0, S_YAW_RATE),
+            (t1, 1, S_SPEED, 0.0, -S_YAW_RATE),
+            (t2, 2, 0.0, 0.0, 0.0),
+        ]
+    )
+    s = Scenario(
+        "scurve",
+        "",
+        {"terrain": 2, "seed": int(seed)},
+        stop=round(t2 + settle, 3),
+        generator_params=script.initial(),
+        events=[script],
+        notes={"seed": seed, "script": script, "t1": t1, "t2": t2},
+    )
     return s

@@ -55,8 +55,9 @@ def ssd_xml(fmus, sources, connections, params, stop):
         used.setdefault(c.source, []).append(c.source_var)
         used.setdefault(c.target, []).append(c.target_var)
     for inst, fmu in fmus.items():
-        comp = ET.SubElement(elements, _q("ssd:Component"), name=inst,
-                             type="application/x-fmu-sharedlibrary", source=sources[inst])
+        comp = ET.SubElement(
+            elements, _q("ssd:Component"), name=inst, type="application/x-fmu-sharedlibrary", source=sources[inst]
+        )
         conns = ET.SubElement(comp, _q("ssd:Connectors"))
         for name in dict.fromkeys(used.get(inst, [])):
             v = fmu.var(name)
@@ -73,15 +74,22 @@ def ssd_xml(fmus, sources, connections, params, stop):
                 ET.SubElement(p, _q(f"ssv:{v.type}"), value=_value_text(v.type, value))
     cons = ET.SubElement(system, _q("ssd:Connections"))
     for c in connections:
-        ET.SubElement(cons, _q("ssd:Connection"), startElement=c.source, startConnector=c.source_var,
-                      endElement=c.target, endConnector=c.target_var)
+        ET.SubElement(
+            cons,
+            _q("ssd:Connection"),
+            startElement=c.source,
+            startConnector=c.source_var,
+            endElement=c.target,
+            endConnector=c.target_var,
+        )
     ET.SubElement(root, _q("ssd:DefaultExperiment"), startTime="0.0", stopTime=repr(float(stop)))
     ET.indent(root)
     return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
 
 
-def build(path, generator_params=None, plant_params=None, stop=30.0, generator_path=None, plant_path=None,
-          connections=None):
+def build(
+    path, generator_params=None, plant_params=None, stop=30.0, generator_path=None, plant_path=None, connections=None
+):
     """Write the SSP file ``path`` (the FMUs are copied into it); return the path."""
     paths = {GENERATOR: Path(generator_path or generator_fmu()), PLANT: Path(plant_path or plant_fmu())}
     fmus = {k: Fmu(p) for k, p in paths.items()}
@@ -120,8 +128,10 @@ def read_ssd(ssp_path):
         for p in c.iter(_q("ssv:Parameter")):
             (value,) = list(p)
             params.setdefault(c.get("name"), {})[p.get("name")] = (value.tag.split("}")[1], value.get("value"))
-    conns = [(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
-             for c in root.iter(_q("ssd:Connection"))]
+    conns = [
+        (c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+        for c in root.iter(_q("ssd:Connection"))
+    ]
     return comps, conns, params
 
 
@@ -176,8 +186,9 @@ def simulate_fmpy(ssp_path, stop, step=0.005):
             plist.append(_Param(f"{inst}.{name}", kind, value))
     # fmpy advances time by repeated addition: stop a little before the last point so it
     # does not take one step too many.
-    raw = simulate_ssp(str(ssp_path), start_time=0.0, stop_time=stop - 0.5 * step, step_size=step,
-                       parameter_set=_ParamSet(plist))
+    raw = simulate_ssp(
+        str(ssp_path), start_time=0.0, stop_time=stop - 0.5 * step, step_size=step, parameter_set=_ParamSet(plist)
+    )
     cols = {"time": np.array(raw["time"], dtype=float) + step}
     for name in raw.dtype.names:
         if name == "time":

@@ -88,8 +88,11 @@ def uncarried_imports(fmu_path, packages=()):
     nor in ``packages`` (the third-party packages its host must have): {module: [files]}.
     Empty for an FMU that runs wherever those packages are, this harness installed or not."""
     with zipfile.ZipFile(fmu_path) as z:
-        files = {n.removeprefix("resources/"): z.read(n) for n in z.namelist()
-                 if n.startswith("resources/") and n.endswith(".py")}
+        files = {
+            n.removeprefix("resources/"): z.read(n)
+            for n in z.namelist()
+            if n.startswith("resources/") and n.endswith(".py")
+        }
     carried = {name.split("/")[0].removesuffix(".py") for name in files}
     missing = {}
     for name, source in files.items():

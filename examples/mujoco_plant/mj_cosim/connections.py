@@ -50,9 +50,11 @@ def usable(connections, fmus, note=print):
     gen = fmus[GENERATOR]
     missing = [c for c in connections if is_optional(c) and c.target_var not in gen.vars]
     if missing and note is not None:
-        note(f"note: {gen.md.modelName} has no input {missing[0].target_var} (and {len(missing) - 1} more "
-             "measured-position inputs): those connections are skipped; landed contact heights use the "
-             "generator's own references")
+        note(
+            f"note: {gen.md.modelName} has no input {missing[0].target_var} (and {len(missing) - 1} more "
+            "measured-position inputs): those connections are skipped; landed contact heights use the "
+            "generator's own references"
+        )
     keep = [c for c in connections if c not in missing]
     base.check(keep, fmus)
     return keep, not missing and any(is_optional(c) for c in keep)

@@ -107,22 +107,39 @@ def flat(sensing=True):
 
 def timing(sensing=True):
     text = kin.timing().plan_text
-    return Scenario("timing", text, {"terrain": 1, "steps": steps_text(EARLY_REGION, LATE_REGION)},
-                    _stop(_plan.parse(text)), sensing, notes={"early_phase": 1, "late_phase": 3})
+    return Scenario(
+        "timing",
+        text,
+        {"terrain": 1, "steps": steps_text(EARLY_REGION, LATE_REGION)},
+        _stop(_plan.parse(text)),
+        sensing,
+        notes={"early_phase": 1, "late_phase": 3},
+    )
 
 
 def single_step(dz, sensing=True):
     text = kin.timing().plan_text
     region = (*SINGLE_STEP_X, *SINGLE_STEP_Y, float(dz))
-    return Scenario("single_step", text, {"terrain": 1, "steps": steps_text(region)},
-                    _stop(_plan.parse(text)), sensing,
-                    notes={"dz": float(dz), ("early_phase" if dz > 0 else "late_phase"): SINGLE_STEP_PHASE})
+    return Scenario(
+        "single_step",
+        text,
+        {"terrain": 1, "steps": steps_text(region)},
+        _stop(_plan.parse(text)),
+        sensing,
+        notes={"dz": float(dz), ("early_phase" if dz > 0 else "late_phase"): SINGLE_STEP_PHASE},
+    )
 
 
 def blocks(height, seed, sensing=True):
     plan = default_plan()
-    return Scenario("blocks", "", {"terrain": 2, "seed": int(seed), "blockHeight": float(height)},
-                    _stop(plan), sensing, notes={"height": float(height), "seed": int(seed)})
+    return Scenario(
+        "blocks",
+        "",
+        {"terrain": 2, "seed": int(seed), "blockHeight": float(height)},
+        _stop(plan),
+        sensing,
+        notes={"height": float(height), "seed": int(seed)},
+    )
 
 
 def push(impulse, sensing=True, direction=1.0):
@@ -133,9 +150,19 @@ def push(impulse, sensing=True, direction=1.0):
     starts = plan.starts()
     mid = 0.5 * (starts[PUSH_PHASE] + starts[PUSH_PHASE + 1])
     force = direction * float(impulse) / PUSH_DURATION
-    return Scenario("push", text, {"terrain": 0, "pushForceY": force, "pushStart": round(mid - 0.5 * PUSH_DURATION, 3),
-                                   "pushDuration": PUSH_DURATION},
-                    _stop(plan), sensing, notes={"impulse": float(impulse), "direction": direction})
+    return Scenario(
+        "push",
+        text,
+        {
+            "terrain": 0,
+            "pushForceY": force,
+            "pushStart": round(mid - 0.5 * PUSH_DURATION, 3),
+            "pushDuration": PUSH_DURATION,
+        },
+        _stop(plan),
+        sensing,
+        notes={"impulse": float(impulse), "direction": direction},
+    )
 
 
 def make(task):
@@ -244,9 +271,16 @@ def com_height_errors(res, plan, ground=0.0):
             height = p.com_height
             if j in ends and j + 1 < len(plan.phases):
                 k = int(np.searchsorted(res.time, ends[j]))
-                out.append((j, float(res.gen("com.z")[k]) - height - ground, float(res.plant("com.z")[k]) - height - ground))
-    out.append((len(plan.phases), float(res.gen("com.z")[-1]) - height - ground,
-                float(res.plant("com.z")[-1]) - height - ground))
+                out.append(
+                    (j, float(res.gen("com.z")[k]) - height - ground, float(res.plant("com.z")[k]) - height - ground)
+                )
+    out.append(
+        (
+            len(plan.phases),
+            float(res.gen("com.z")[-1]) - height - ground,
+            float(res.plant("com.z")[-1]) - height - ground,
+        )
+    )
     return out
 
 

@@ -43,13 +43,20 @@ def load(path):
 
 
 class Master:
-    def __init__(self, generator_params=None, plant_params=None, step=0.005, generator_path=None,
-                 plant_path=None, connections=None, note=print, after_fall=0.5):
+    def __init__(
+        self,
+        generator_params=None,
+        plant_params=None,
+        step=0.005,
+        generator_path=None,
+        plant_path=None,
+        connections=None,
+        note=print,
+        after_fall=0.5,
+    ):
         self.step = float(step)
-        self.fmus = {GENERATOR: load(generator_path or generator_fmu()),
-                     PLANT: load(plant_path or plant_fmu())}
-        self.connections, self.measured_positions = _conn.usable(
-            list(connections or _conn.table()), self.fmus, note)
+        self.fmus = {GENERATOR: load(generator_path or generator_fmu()), PLANT: load(plant_path or plant_fmu())}
+        self.connections, self.measured_positions = _conn.usable(list(connections or _conn.table()), self.fmus, note)
         self.params = {GENERATOR: dict(generator_params or {}), PLANT: dict(plant_params or {})}
         gen = self.fmus[GENERATOR]
         flag = _conn.MEASURED_POSITIONS_PARAMETER
@@ -108,11 +115,20 @@ class Master:
             raise FmuError(error or "no result")
         result = ex.result(rows)
         sim = rows[-1][0]
-        result.meta.update(master="mj_cosim", step=h, stop=stop, simulated=sim, error=error, fell_at=fell_at,
-                           wall_loop=t_end - t_loop0, wall_total=t_end - t_wall0, cpu_loop=cpu_loop,
-                           measured_positions=self.measured_positions,
-                           step_wall=np.diff(np.array(stamps)) if len(stamps) > 1 else np.zeros(0),
-                           params={k: dict(v) for k, v in self.params.items()})
+        result.meta.update(
+            master="mj_cosim",
+            step=h,
+            stop=stop,
+            simulated=sim,
+            error=error,
+            fell_at=fell_at,
+            wall_loop=t_end - t_loop0,
+            wall_total=t_end - t_wall0,
+            cpu_loop=cpu_loop,
+            measured_positions=self.measured_positions,
+            step_wall=np.diff(np.array(stamps)) if len(stamps) > 1 else np.zeros(0),
+            params={k: dict(v) for k, v in self.params.items()},
+        )
         return result
 
 

@@ -50,8 +50,11 @@ def flat(res, plan, path):
     ax[2].set_xlabel("time [s]")
     for a in ax:
         a.grid(alpha=0.3)
-    note = "" if res.meta.get("measured_positions") else \
-        "\n(generator without measured-position inputs: landed heights from its own references)"
+    note = (
+        ""
+        if res.meta.get("measured_positions")
+        else "\n(generator without measured-position inputs: landed heights from its own references)"
+    )
     _save(fig, path, "Experiment 1: default plan on a flat floor, MuJoCo plant" + note)
 
 
@@ -110,8 +113,11 @@ def blocks(rows, path):
     for n, (sensing, color, label) in enumerate(((True, ON, "on"), (False, OFF, "off"))):
         rate, peaks, counts = [], [], []
         for h in heights:
-            rs = [r for r in rows if r["experiment"] == "blocks" and r["height"] == h and r["sensing"] == sensing
-                  and r["status"] == "ok"]
+            rs = [
+                r
+                for r in rows
+                if r["experiment"] == "blocks" and r["height"] == h and r["sensing"] == sensing and r["status"] == "ok"
+            ]
             counts.append(len(rs))
             rate.append(100.0 * sum(r["success"] for r in rs) / len(rs) if rs else math.nan)
             peaks.append([r["landing_peak_median"] for r in rs if math.isfinite(r["landing_peak_median"])])
@@ -119,8 +125,14 @@ def blocks(rows, path):
         ax[0].bar(x, rate, w, color=color, label=f"timing adjustment {label}")
         for xi, r, c in zip(x, rate, counts, strict=True):
             ax[0].text(xi, (r if math.isfinite(r) else 0) + 1, f"{r:.0f}%\nn={c}", ha="center", fontsize=7)
-        ax[1].boxplot([p or [math.nan] for p in peaks], positions=x, widths=w * 0.9, patch_artist=True,
-                      boxprops={"facecolor": color, "alpha": 0.5}, showfliers=False)
+        ax[1].boxplot(
+            [p or [math.nan] for p in peaks],
+            positions=x,
+            widths=w * 0.9,
+            patch_artist=True,
+            boxprops={"facecolor": color, "alpha": 0.5},
+            showfliers=False,
+        )
     for a in ax:
         a.set_xticks(range(len(heights)), [f"{100 * h:.0f} cm" for h in heights])
         a.set_xlabel("block height")

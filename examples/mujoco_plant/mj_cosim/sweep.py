@@ -34,16 +34,50 @@ from pathlib import Path
 
 # the row layout: task fields, status, metrics (types fixed so every row, failed or not,
 # has the same columns)
-TASK_FIELDS = {"key": str, "experiment": str, "sensing": bool, "height": float, "seed": int, "dz": float,
-               "impulse": float, "direction": float}
+TASK_FIELDS = {
+    "key": str,
+    "experiment": str,
+    "sensing": bool,
+    "height": float,
+    "seed": int,
+    "dz": float,
+    "impulse": float,
+    "direction": float,
+}
 METRIC_FIELDS = {
-    "status": str, "error": str, "fallen": bool, "fell_at": float, "simulated": float, "finished": bool,
-    "success": bool, "goal_error": float, "tilt_max_deg": float, "com_err_xy_max": float, "com_err_max": float,
-    "com_err_xy_rms": float, "contacts_planned": int, "contacts_made": int, "missed": int,
-    "timing_shift_total": float, "max_abs_shift": float, "landing_peak_median": float, "landing_peak_max": float,
-    "cop_margin_min": float, "slips": int, "qp_failures": int, "early_shift": float, "late_shift": float,
-    "early_force_before_plan": float, "early_impulse_before_plan": float, "early_touch_lead": float,
-    "wall": float, "cpu": float, "rtf_cpu": float, "measured_positions": bool, "worker": str, "fmus": str,
+    "status": str,
+    "error": str,
+    "fallen": bool,
+    "fell_at": float,
+    "simulated": float,
+    "finished": bool,
+    "success": bool,
+    "goal_error": float,
+    "tilt_max_deg": float,
+    "com_err_xy_max": float,
+    "com_err_max": float,
+    "com_err_xy_rms": float,
+    "contacts_planned": int,
+    "contacts_made": int,
+    "missed": int,
+    "timing_shift_total": float,
+    "max_abs_shift": float,
+    "landing_peak_median": float,
+    "landing_peak_max": float,
+    "cop_margin_min": float,
+    "slips": int,
+    "qp_failures": int,
+    "early_shift": float,
+    "late_shift": float,
+    "early_force_before_plan": float,
+    "early_impulse_before_plan": float,
+    "early_touch_lead": float,
+    "wall": float,
+    "cpu": float,
+    "rtf_cpu": float,
+    "measured_positions": bool,
+    "worker": str,
+    "fmus": str,
 }
 FIELDS = {**TASK_FIELDS, **METRIC_FIELDS}
 _DEFAULT = {str: "", bool: False, int: -1, float: math.nan}
@@ -159,9 +193,14 @@ def run_task(task, generator_fmu, plant_fmu):
             sc.plant_params["friction"] = -1.0
         else:
             sc = experiments.make(task)
-        res = master.simulate(sc.stop, sc.gen_params(), sc.plant_params,
-                              generator_path=gen_path,
-                              plant_path=_fmu_file(plant_fmu, "plant"), note=None)
+        res = master.simulate(
+            sc.stop,
+            sc.gen_params(),
+            sc.plant_params,
+            generator_path=gen_path,
+            plant_path=_fmu_file(plant_fmu, "plant"),
+            note=None,
+        )
         values = experiments.metrics(sc, res)
         values["status"] = "failed" if values["error"] else "ok"
     except Exception as e:  # noqa: BLE001 - a failing run is a result row
@@ -210,8 +249,18 @@ def _code_zip(folder):
     return out
 
 
-def run(tasks, out, generator_path, plant_path, scheduler=None, workers=2, retry_failed=False,
-        progress=True, flush_every=5.0, log=print):
+def run(
+    tasks,
+    out,
+    generator_path,
+    plant_path,
+    scheduler=None,
+    workers=2,
+    retry_failed=False,
+    progress=True,
+    flush_every=5.0,
+    log=print,
+):
     """Run the tasks not yet in the table ``out``; return (all rows, stats)."""
     from dask import config as dask_config
     from distributed import Client, LocalCluster, as_completed
@@ -237,14 +286,12 @@ def run(tasks, out, generator_path, plant_path, scheduler=None, workers=2, retry
     # worker-saturation 1.0 keeps exactly one task per worker thread (the running one), so a
     # crash costs only its own row (the default 1.1 queued a second one: a flaky extra
     # failure in tests/mujoco/test_exp3_sweep.py).
-    with dask_config.set({"distributed.scheduler.allowed-failures": 0,
-                          "distributed.scheduler.worker-saturation": 1.0}):
+    with dask_config.set({"distributed.scheduler.allowed-failures": 0, "distributed.scheduler.worker-saturation": 1.0}):
         if scheduler:
             client = Client(scheduler, timeout=30)
             client.wait_for_workers(1, timeout=120)
         else:
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
             client = Client(cluster)
         try:
             nworkers = len(client.scheduler_info()["workers"])
@@ -254,8 +301,10 @@ def run(tasks, out, generator_path, plant_path, scheduler=None, workers=2, retry
             g = client.scatter(gen_bytes, broadcast=True)
             p = client.scatter(plant_bytes, broadcast=True)
             log(f"sweep: {len(todo)} tasks on {nworkers} workers ({skipped} rows already in {out})")
-            futures = [client.submit(run_task, t, g, p, key=f"mj-{hashlib.sha1(t['key'].encode()).hexdigest()}",
-                                     pure=False) for t in todo]
+            futures = [
+                client.submit(run_task, t, g, p, key=f"mj-{hashlib.sha1(t['key'].encode()).hexdigest()}", pure=False)
+                for t in todo
+            ]
             by_future = dict(zip(futures, todo, strict=True))
             bar = None
             if progress:
@@ -268,8 +317,9 @@ def run(tasks, out, generator_path, plant_path, scheduler=None, workers=2, retry
                 try:
                     row = fut.result()
                 except Exception as e:  # noqa: BLE001 - e.g. KilledWorker: the process died
-                    row = failure_row(task, f"{type(e).__name__}: {e} (the worker process died or the task "
-                                            "could not run)")
+                    row = failure_row(
+                        task, f"{type(e).__name__}: {e} (the worker process died or the task could not run)"
+                    )
                 row["fmus"] = fmus
                 rows.append(row)
                 stats["ran"] += 1
@@ -314,13 +364,19 @@ def main(argv=None):
     ap.add_argument("--out", required=True, help="Parquet table (created or extended)")
     ap.add_argument("--heights", default="0.01,0.02,0.03", help="block heights [m] (blocks)")
     ap.add_argument("--seeds", default="1-100", help="seeds, e.g. 1-100 or 1,2,5 (blocks)")
-    ap.add_argument("--dz", default=",".join(repr(v) for v in (-0.03, -0.02, -0.01, 0.01, 0.02, 0.03)),
-                    help="step heights [m] (single_step)")
+    ap.add_argument(
+        "--dz",
+        default=",".join(repr(v) for v in (-0.03, -0.02, -0.01, 0.01, 0.02, 0.03)),
+        help="step heights [m] (single_step)",
+    )
     ap.add_argument("--impulses", default="10,20,30,40,50,60,70,80", help="push impulses [N.s] (push)")
     ap.add_argument("--directions", default="1,-1", help="push directions along y (push)")
-    ap.add_argument("--modes", default="on,off",
-                    help="modes: on (sensing, measured positions connected), off (no sensing), "
-                         "refs (sensing, landings at the generator's references)")
+    ap.add_argument(
+        "--modes",
+        default="on,off",
+        help="modes: on (sensing, measured positions connected), off (no sensing), "
+        "refs (sensing, landings at the generator's references)",
+    )
     ap.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of an existing Dask scheduler")
     ap.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
     ap.add_argument("--retry-failed", action="store_true")
@@ -330,20 +386,36 @@ def main(argv=None):
     ap.add_argument("--plant", default=str(paths.PLANT_FMU))
     a = ap.parse_args(argv)
     modes = [m.strip() for m in a.modes.split(",")]
-    tasks = make_tasks(a.experiment, _floats(a.heights), _ints(a.seeds), _floats(a.dz), _floats(a.impulses),
-                       _floats(a.directions), modes)
+    tasks = make_tasks(
+        a.experiment,
+        _floats(a.heights),
+        _ints(a.seeds),
+        _floats(a.dz),
+        _floats(a.impulses),
+        _floats(a.directions),
+        modes,
+    )
     if a.limit is not None:
-        tasks = tasks[:a.limit]
-    rows, stats = run(tasks, a.out, paths.require(a.generator, "cargo run --release -p fmu-build"),
-                      paths.require(a.plant, paths.BUILD), a.scheduler, a.workers, a.retry_failed,
-                      not a.no_progress)
+        tasks = tasks[: a.limit]
+    rows, stats = run(
+        tasks,
+        a.out,
+        paths.require(a.generator, "cargo run --release -p fmu-build"),
+        paths.require(a.plant, paths.BUILD),
+        a.scheduler,
+        a.workers,
+        a.retry_failed,
+        not a.no_progress,
+    )
     sim = sum(r["simulated"] for r in rows if r["key"] in {t["key"] for t in tasks} and r["status"] == "ok")
     cores = stats["workers"] or 1
     if stats["ran"]:
         per_min = stats["ran"] / stats["wall"] * 60.0
-        print(f"sweep: ran {stats['ran']} tasks ({stats['failed']} failed, {stats['skipped']} skipped) in "
-              f"{stats['wall']:.1f} s on {cores} workers: {per_min:.1f} runs/min = {per_min / cores:.1f} runs/min "
-              f"per worker; {sim:.0f} s simulated in the table's rows of this sweep")
+        print(
+            f"sweep: ran {stats['ran']} tasks ({stats['failed']} failed, {stats['skipped']} skipped) in "
+            f"{stats['wall']:.1f} s on {cores} workers: {per_min:.1f} runs/min = {per_min / cores:.1f} runs/min "
+            f"per worker; {sim:.0f} s simulated in the table's rows of this sweep"
+        )
     print(f"sweep: {len(rows)} rows in {a.out}")
     return 0
 
